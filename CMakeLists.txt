@@ -1,0 +1,88 @@
+cmake_minimum_required(VERSION 3.22)
+project(wbik VERSION 0.1.0 DESCRIPTION "Whole-body inverse kinematics with task intervals"
+        LANGUAGES CXX)
+
+option(WBIK_BUILD_TESTS "Build the unit tests" ${PROJECT_IS_TOP_LEVEL})
+option(WBIK_BUILD_EXAMPLES "Build the examples (fk_demo, pouring)" ${PROJECT_IS_TOP_LEVEL})
+option(WBIK_BUILD_BENCHMARKS "Build bench/wbik_bench when Google Benchmark is found"
+       ${PROJECT_IS_TOP_LEVEL})
+option(WBIK_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
+option(WBIK_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+option(WBIK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+
+# Flags every wbik target gets: the warning set of the project, sanitizers, opt-in native code.
+add_library(wbik_build_flags INTERFACE)
+target_compile_options(wbik_build_flags INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${WBIK_WARNINGS_AS_ERRORS}>:-Werror>)
+if(WBIK_SANITIZE)
+  target_compile_options(wbik_build_flags INTERFACE -fsanitize=address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(wbik_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+if(WBIK_NATIVE)
+  # Debian's KDL is built without AVX; Eigen objects it frees must keep its 16-byte alignment.
+  target_compile_options(wbik_build_flags INTERFACE -march=native)
+  target_compile_definitions(wbik_build_flags INTERFACE EIGEN_MAX_ALIGN_BYTES=16
+                             EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
+
+add_library(wbik
+  src/names.cpp
+  src/model.cpp
+  src/model_builder.cpp
+  src/urdf_loader.cpp
+)
+add_library(wbik::wbik ALIAS wbik)
+target_include_directories(wbik PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(wbik PUBLIC cxx_std_17)
+target_link_libraries(wbik PUBLIC Eigen3::Eigen PRIVATE urdfdom::urdfdom_model
+                      $<BUILD_INTERFACE:wbik_build_flags>)
+set_target_properties(wbik PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+
+set(WBIK_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
+
+if(WBIK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(WBIK_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(WBIK_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# Installation and the exported CMake package: find_package(wbik CONFIG REQUIRED) -> wbik::wbik.
+install(TARGETS wbik EXPORT wbikTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/wbik DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES models/asimo21.urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/wbik/models OPTIONAL)
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/wbik OPTIONAL)
+set(WBIK_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/wbik)
+install(EXPORT wbikTargets NAMESPACE wbik:: DESTINATION ${WBIK_CMAKE_DIR})
+configure_package_config_file(cmake/wbikConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/wbikConfig.cmake INSTALL_DESTINATION ${WBIK_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/wbikConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/wbikConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/wbikConfigVersion.cmake
+        DESTINATION ${WBIK_CMAKE_DIR})

@@ -1,0 +1,24 @@
+#pragma once
+// A scalar optimisation criterion H(q). Its gradient is projected into the null space (eq. 2) and
+// mapped into task intervals (eq. 9); joint-limit avoidance is one, collision distance another.
+
+#include <Eigen/Core>
+
+#include "wbik/data.hpp"
+#include "wbik/model.hpp"
+
+namespace wbik {
+
+class Cost {
+ public:
+  virtual ~Cost() = default;
+  /// H at q; `data` holds the forward kinematics at q (costs of joint values may ignore it).
+  virtual double value(const Model& model, const Data& data,
+                       const Eigen::Ref<const Eigen::VectorXd>& q) const = 0;
+  /// (dH/dq)^T, nv entries: the exact gradient of value(). No allocation.
+  virtual void gradient(const Model& model, const Data& data,
+                        const Eigen::Ref<const Eigen::VectorXd>& q,
+                        Eigen::Ref<Eigen::VectorXd> gradient) const = 0;
+};
+
+}  // namespace wbik

@@ -1,0 +1,28 @@
+#pragma once
+// Per-call buffers of the kinematics, sized once for a model so that nothing allocates later.
+
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "wbik/model.hpp"
+
+namespace wbik {
+
+struct Data {
+  explicit Data(const Model& model)
+      : joint_position(model.numJoints()),
+        joint_pose(static_cast<std::size_t>(model.numJoints()), Eigen::Isometry3d::Identity()),
+        joint_axis(static_cast<std::size_t>(model.numJoints()), Eigen::Vector3d::Zero()),
+        frame_pose(static_cast<std::size_t>(model.numFrames()), Eigen::Isometry3d::Identity()) {}
+
+  /// Position of every elementary joint, mimic joints included (multiplier * q + offset).
+  Eigen::VectorXd joint_position;
+  /// World pose of every elementary joint's frame, after the joint's own motion.
+  std::vector<Eigen::Isometry3d> joint_pose;
+  /// World direction of every elementary joint's axis.
+  std::vector<Eigen::Vector3d> joint_axis;
+  /// World pose of every frame (links and user frames).
+  std::vector<Eigen::Isometry3d> frame_pose;
+};
+
+}  // namespace wbik

@@ -1,0 +1,38 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+include(${PROJECT_SOURCE_DIR}/cmake/KdlReference.cmake)
+
+# Where the tests find the project's models and, when present, the shared corpus of real URDFs.
+get_filename_component(WBIK_SHARED_URDF_DIR "${PROJECT_SOURCE_DIR}/../shared/urdf" ABSOLUTE)
+
+# One test binary per test file: tests/test_<name>.cpp.
+file(GLOB WBIK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(source ${WBIK_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE wbik::wbik GTest::gtest GTest::gtest_main wbik_build_flags)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    WBIK_MODELS_DIR="${WBIK_MODELS_DIR}" WBIK_SHARED_URDF_DIR="${WBIK_SHARED_URDF_DIR}"
+    WBIK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(name MATCHES "_kdl$")
+    if(WBIK_HAVE_KDL)
+      target_link_libraries(${name} PRIVATE wbik_kdl_reference)
+    else()
+      set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL ON)
+      continue()
+    endif()
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
+endforeach()
+
+# Install the library into a temporary prefix and build a small consumer project against it.
+add_test(NAME install_and_consume
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_and_consume
+    -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DCONFIG=$<CONFIG>
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
+set_tests_properties(install_and_consume PROPERTIES LABELS packaging TIMEOUT 600)
