@@ -1,0 +1,65 @@
+#pragma once
+// Shared helpers of the tests: models, random configurations, finite differences.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <functional>
+#include <random>
+#include <string>
+
+#include "wbik/model.hpp"
+#include "wbik/urdf.hpp"
+
+namespace wbik_test {
+
+inline std::string modelPath(const std::string& file) {
+  return std::string(WBIK_MODELS_DIR) + "/" + file;
+}
+inline std::string sharedUrdfDir() {
+  return WBIK_SHARED_URDF_DIR;
+}
+inline bool haveSharedUrdfs() {
+  return std::filesystem::is_directory(sharedUrdfDir());
+}
+
+inline const wbik::Model& asimo() {
+  static const wbik::Model model = wbik::loadUrdfFile(modelPath("asimo21.urdf"));
+  return model;
+}
+
+/// A configuration drawn uniformly inside the limits (unbounded coordinates in [-pi, pi]).
+inline Eigen::VectorXd randomConfiguration(const wbik::Model& model, std::mt19937& rng,
+                                           double margin = 0.0) {
+  Eigen::VectorXd q(model.nq());
+  for (int i = 0; i < model.nq(); ++i) {
+    double lo = -3.14159, hi = 3.14159;
+    if (model.bounded()[static_cast<std::size_t>(i)]) {
+      lo = model.lowerLimits()[i];
+      hi = model.upperLimits()[i];
+      const double m = margin * (hi - lo);
+      lo += m;
+      hi -= m;
+    }
+    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+  }
+  return q;
+}
+
+/// Central finite-difference Jacobian of f: R^n -> R^m at x.
+inline Eigen::MatrixXd finiteDifferenceJacobian(
+    const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& x,
+    double h = 1e-6) {
+  const Eigen::VectorXd f0 = f(x);
+  Eigen::MatrixXd J(f0.size(), x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    Eigen::VectorXd xp = x, xm = x;
+    xp[i] += h;
+    xm[i] -= h;
+    J.col(i) = (f(xp) - f(xm)) / (2.0 * h);
+  }
+  return J;
+}
+
+}  // namespace wbik_test
