@@ -1,0 +1,682 @@
+// Forward kinematics against hand computations, and every Jacobian against central finite
+// differences, for hand-built arms, synthetic models of every joint type and the ASIMO model.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support/test_support.hpp"
+#include "wbik/kinematics.hpp"
+#include "wbik/model_builder.hpp"
+#include "wbik/urdf.hpp"
+
+namespace {
+
+using Eigen::Isometry3d;
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using wbik::JointSpec;
+using wbik::JointType;
+using wbik::MimicSpec;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kHandTolerance = 1e-12;
+constexpr double kFiniteDifferenceTolerance = 1e-6;
+
+// Elementary rotations written out entry by entry, so that expected poses share no code with the
+// library.
+Matrix3d rotX(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Matrix3d R;
+  R << 1, 0, 0, 0, c, -s, 0, s, c;
+  return R;
+}
+Matrix3d rotY(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Matrix3d R;
+  R << c, 0, s, 0, 1, 0, -s, 0, c;
+  return R;
+}
+Matrix3d rotZ(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Matrix3d R;
+  R << c, -s, 0, s, c, 0, 0, 0, 1;
+  return R;
+}
+// URDF's origin rpy: fixed-axis roll about x, then pitch about y, then yaw about z.
+Matrix3d rpy(double roll, double pitch, double yaw) {
+  return rotZ(yaw) * rotY(pitch) * rotX(roll);
+}
+Isometry3d pose(const Vector3d& xyz, const Matrix3d& R = Matrix3d::Identity()) {
+  Isometry3d T = Isometry3d::Identity();
+  T.linear() = R;
+  T.translation() = xyz;
+  return T;
+}
+Isometry3d translation(double x, double y, double z) {
+  return pose(Vector3d(x, y, z));
+}
+
+JointSpec joint(const std::string& name, JointType type, const std::string& parent,
+                const std::string& child, const Isometry3d& origin,
+                const Vector3d& axis = Vector3d::UnitZ(), double lower = -2.5, double upper = 2.5) {
+  JointSpec j;
+  j.name = name;
+  j.type = type;
+  j.parent = parent;
+  j.child = child;
+  j.origin = origin;
+  j.axis = axis;
+  if (type == JointType::Revolute || type == JointType::Prismatic) {
+    j.lower = lower;
+    j.upper = upper;
+  }
+  j.velocity = 2.0;
+  return j;
+}
+
+JointSpec mimicJoint(JointSpec j, const std::string& master, double multiplier, double offset) {
+  j.mimic = MimicSpec{master, multiplier, offset};
+  return j;
+}
+
+const Isometry3d& framePose(const wbik::Model& model, const wbik::Data& data,
+                            const std::string& name) {
+  return data.frame_pose[static_cast<std::size_t>(model.frameIndex(name))];
+}
+
+void expectPoseNear(const Isometry3d& actual, const Isometry3d& expected, double tolerance,
+                    const std::string& what) {
+  EXPECT_LT((actual.translation() - expected.translation()).cwiseAbs().maxCoeff(), tolerance)
+      << what << ": position " << actual.translation().transpose() << ", expected "
+      << expected.translation().transpose();
+  EXPECT_LT((actual.linear() - expected.linear()).cwiseAbs().maxCoeff(), tolerance)
+      << what << ": rotation\n"
+      << actual.linear() << "\nexpected\n"
+      << expected.linear();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Hand-built arms
+
+wbik::Model planarArm(const std::vector<double>& lengths, double base_height) {
+  wbik::ModelBuilder b;
+  b.addLink({"base"});
+  std::string parent = "base";
+  Isometry3d origin = translation(0, 0, base_height);
+  for (std::size_t i = 0; i < lengths.size(); ++i) {
+    const std::string link = "link" + std::to_string(i + 1);
+    b.addLink({link});
+    b.addJoint(joint("joint" + std::to_string(i + 1), JointType::Revolute, parent, link, origin));
+    origin = translation(lengths[i], 0, 0);
+    parent = link;
+  }
+  b.addFrame("tip", parent, origin);
+  return b.build();
+}
+
+TEST(ForwardKinematics, PlanarTwoLinkArmMatchesClosedForm) {
+  const double l1 = 0.5, l2 = 0.3, h = 0.2;
+  const wbik::Model model = planarArm({l1, l2}, h);
+  ASSERT_EQ(model.nq(), 2);
+  wbik::Data data(model);
+  std::mt19937 rng(7);
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
+    wbik::forwardKinematics(model, data, q);
+    const double a1 = q[0], a12 = q[0] + q[1];
+    const Isometry3d tip = pose(
+        Vector3d(l1 * std::cos(a1) + l2 * std::cos(a12), l1 * std::sin(a1) + l2 * std::sin(a12), h),
+        rotZ(a12));
+    expectPoseNear(framePose(model, data, "tip"), tip, kHandTolerance, "tip");
+    expectPoseNear(framePose(model, data, "link1"), pose(Vector3d(0, 0, h), rotZ(a1)),
+                   kHandTolerance, "link1");
+    const Isometry3d elbow = pose(Vector3d(l1 * std::cos(a1), l1 * std::sin(a1), h), rotZ(a12));
+    expectPoseNear(data.joint_pose[1], elbow, kHandTolerance, "elbow joint");
+    EXPECT_LT((data.joint_axis[1] - Vector3d::UnitZ()).norm(), kHandTolerance);
+    EXPECT_DOUBLE_EQ(data.joint_position[0], q[0]);
+    EXPECT_DOUBLE_EQ(data.joint_position[1], q[1]);
+  }
+}
+
+TEST(ForwardKinematics, PlanarThreeLinkArmMatchesClosedForm) {
+  const double l1 = 0.4, l2 = 0.3, l3 = 0.2, h = -0.1;
+  const wbik::Model model = planarArm({l1, l2, l3}, h);
+  ASSERT_EQ(model.nq(), 3);
+  wbik::Data data(model);
+  std::mt19937 rng(11);
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
+    wbik::forwardKinematics(model, data, q);
+    const double a1 = q[0], a12 = q[0] + q[1], a123 = q[0] + q[1] + q[2];
+    const Vector3d p(l1 * std::cos(a1) + l2 * std::cos(a12) + l3 * std::cos(a123),
+                     l1 * std::sin(a1) + l2 * std::sin(a12) + l3 * std::sin(a123), h);
+    expectPoseNear(framePose(model, data, "tip"), pose(p, rotZ(a123)), kHandTolerance, "tip");
+  }
+}
+
+// A spatial arm: origins with general rpy, a revolute joint with a non-unit axis, a revolute
+// joint about a negative axis, a prismatic joint and a fixed joint to a tool.
+struct SpatialArm {
+  Isometry3d o1 = pose(Vector3d(0.1, -0.05, 0.3), rpy(0.2, -0.3, 0.4));
+  Isometry3d o2 = pose(Vector3d(0.0, 0.15, 0.25), rpy(1.1, 0.5, -0.7));
+  Isometry3d o3 = pose(Vector3d(0.35, 0.0, 0.0), rpy(0.0, 0.25, 0.0));
+  Isometry3d o_tool = pose(Vector3d(0.02, -0.01, 0.12), rpy(-0.6, 0.0, 0.9));
+  Isometry3d tip_in_tool = pose(Vector3d(0.05, 0.02, -0.01), rpy(0.0, 0.0, 0.3));
+
+  wbik::Model build() const {
+    wbik::ModelBuilder b;
+    for (const char* name : {"base", "link1", "link2", "link3", "tool"})
+      b.addLink({name});
+    b.addJoint(joint("j1", JointType::Revolute, "base", "link1", o1, Vector3d(0, 0, 2)));
+    b.addJoint(joint("j2", JointType::Revolute, "link1", "link2", o2, Vector3d(0, -1, 0)));
+    b.addJoint(
+        joint("j3", JointType::Prismatic, "link2", "link3", o3, Vector3d::UnitX(), -0.2, 0.4));
+    b.addJoint(joint("tool_mount", JointType::Fixed, "link3", "tool", o_tool));
+    b.addFrame("tip", "tool", tip_in_tool);
+    return b.build();
+  }
+};
+
+TEST(ForwardKinematics, SpatialThreeLinkArmWithPrismaticJointMatchesHandComposition) {
+  const SpatialArm arm;
+  const wbik::Model model = arm.build();
+  ASSERT_EQ(model.nq(), 3);
+  ASSERT_EQ(model.numJoints(), 3) << "the fixed joint must be folded away";
+  wbik::Data data(model);
+  std::mt19937 rng(13);
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
+    wbik::forwardKinematics(model, data, q);
+    // Axis (0,0,2) is z after normalisation; axis (0,-1,0) turns by -q2 about y.
+    const Isometry3d link1 = arm.o1 * pose(Vector3d::Zero(), rotZ(q[0]));
+    const Isometry3d link2 = link1 * arm.o2 * pose(Vector3d::Zero(), rotY(-q[1]));
+    const Isometry3d link3 = link2 * arm.o3 * translation(q[2], 0, 0);
+    const Isometry3d tool = link3 * arm.o_tool;
+    const Isometry3d tip = tool * arm.tip_in_tool;
+    expectPoseNear(framePose(model, data, "base"), Isometry3d::Identity(), kHandTolerance, "base");
+    expectPoseNear(framePose(model, data, "link1"), link1, kHandTolerance, "link1");
+    expectPoseNear(framePose(model, data, "link2"), link2, kHandTolerance, "link2");
+    expectPoseNear(framePose(model, data, "link3"), link3, kHandTolerance, "link3");
+    expectPoseNear(framePose(model, data, "tool"), tool, kHandTolerance, "tool");
+    expectPoseNear(framePose(model, data, "tip"), tip, kHandTolerance, "tip");
+    // World axes: the joint frame's axis direction, whatever the joint's own motion.
+    EXPECT_LT((data.joint_axis[0] - arm.o1.linear().col(2)).norm(), kHandTolerance);
+    EXPECT_LT((data.joint_axis[1] + (link1 * arm.o2).linear().col(1)).norm(), kHandTolerance);
+    EXPECT_LT((data.joint_axis[2] - link2.linear() * arm.o3.linear().col(0)).norm(),
+              kHandTolerance);
+    // Joint frames sit at the joints: the prismatic one has already slid.
+    EXPECT_LT((data.joint_pose[2].translation() - link3.translation()).norm(), kHandTolerance);
+  }
+}
+
+TEST(ForwardKinematics, FloatingJointIsTranslationThenZyxEulerAngles) {
+  const Isometry3d origin = pose(Vector3d(0.1, 0.2, 0.8), rpy(0.1, -0.2, 0.3));
+  wbik::ModelBuilder b;
+  b.addLink({"world"}).addLink({"body"});
+  b.addJoint(joint("free", JointType::Floating, "world", "body", origin));
+  b.addFrame("marker", "body", translation(0.1, -0.2, 0.3));
+  const wbik::Model model = b.build();
+  ASSERT_EQ(model.nq(), 6);
+  wbik::Data data(model);
+  std::mt19937 rng(17);
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
+    wbik::forwardKinematics(model, data, q);
+    auto coordinate = [&](const char* suffix) {
+      return q[model.dofIndex(std::string("free_") + suffix)];
+    };
+    const Isometry3d body =
+        origin * translation(coordinate("tx"), coordinate("ty"), coordinate("tz")) *
+        pose(Vector3d::Zero(), rpy(coordinate("rx"), coordinate("ry"), coordinate("rz")));
+    expectPoseNear(framePose(model, data, "body"), body, kHandTolerance, "body");
+    expectPoseNear(framePose(model, data, "marker"), body * translation(0.1, -0.2, 0.3),
+                   kHandTolerance, "marker");
+  }
+}
+
+TEST(ForwardKinematics, PlanarJointSlidesInItsPlaneAndTurnsAboutItsNormal) {
+  const Isometry3d origin = pose(Vector3d(0.3, -0.1, 0.2), rpy(0.4, 0.2, -0.3));
+  const Vector3d normal = Vector3d(1, -2, 0.5).normalized();
+  wbik::ModelBuilder b;
+  b.addLink({"ground"}).addLink({"sled"});
+  b.addJoint(joint("slide", JointType::Planar, "ground", "sled", origin, Vector3d(1, -2, 0.5)));
+  const wbik::Model model = b.build();
+  ASSERT_EQ(model.nq(), 3);
+  wbik::Data data(model);
+  std::mt19937 rng(19);
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
+    wbik::forwardKinematics(model, data, q);
+    const Isometry3d relative = origin.inverse() * framePose(model, data, "sled");
+    const double tx = q[model.dofIndex("slide_tx")], ty = q[model.dofIndex("slide_ty")];
+    const double angle = q[model.dofIndex("slide_rz")];
+    // The translation stays in the plane and has the length of the two in-plane coordinates.
+    EXPECT_NEAR(relative.translation().dot(normal), 0.0, kHandTolerance);
+    EXPECT_NEAR(relative.translation().norm(), std::hypot(tx, ty), kHandTolerance);
+    // The rotation is about the normal by the angle coordinate (Rodrigues, written out).
+    Matrix3d K;
+    K << 0, -normal.z(), normal.y(), normal.z(), 0, -normal.x(), -normal.y(), normal.x(), 0;
+    const Matrix3d R = Matrix3d::Identity() + std::sin(angle) * K + (1 - std::cos(angle)) * K * K;
+    EXPECT_LT((relative.linear() - R).cwiseAbs().maxCoeff(), kHandTolerance);
+  }
+  // The two translations are orthogonal unit directions: moving one at a time traces them.
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(3);
+  q[model.dofIndex("slide_tx")] = 0.7;
+  wbik::forwardKinematics(model, data, q);
+  const Vector3d u = (origin.inverse() * framePose(model, data, "sled")).translation() / 0.7;
+  q.setZero();
+  q[model.dofIndex("slide_ty")] = -0.4;
+  wbik::forwardKinematics(model, data, q);
+  const Vector3d v = (origin.inverse() * framePose(model, data, "sled")).translation() / -0.4;
+  EXPECT_NEAR(u.norm(), 1.0, kHandTolerance);
+  EXPECT_NEAR(v.norm(), 1.0, kHandTolerance);
+  EXPECT_NEAR(u.dot(v), 0.0, kHandTolerance);
+  EXPECT_LT((u.cross(v) - normal).norm(), kHandTolerance) << "in-plane axes must be right-handed";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Synthetic models of every joint type
+
+// Revolute (non-unit axis), continuous, fixed (inside the chain and on a side branch),
+// prismatic (non-unit axis), user frames on links and on other frames.
+wbik::Model serialChainModel() {
+  wbik::ModelBuilder b;
+  for (const char* name : {"base", "l1", "l2", "l3", "l4", "l5", "side"})
+    b.addLink({name});
+  b.addJoint(joint("hinge", JointType::Revolute, "base", "l1",
+                   pose(Vector3d(0.05, -0.02, 0.1), rpy(0.3, -0.2, 0.7)), Vector3d(1, 2, -0.5)));
+  b.addJoint(joint("spin", JointType::Continuous, "l1", "l2",
+                   pose(Vector3d(0.2, 0.1, 0.0), rpy(-0.4, 0.9, 0.1)), Vector3d(0, 0, 3)));
+  b.addJoint(joint("weld", JointType::Fixed, "l2", "l3",
+                   pose(Vector3d(0.0, 0.15, 0.05), rpy(1.2, 0.0, -0.5))));
+  b.addJoint(joint("rail", JointType::Prismatic, "l3", "l4",
+                   pose(Vector3d(0.1, 0.0, 0.0), rpy(0.0, 0.3, 0.0)), Vector3d(0.3, -1, 0.2), -0.5,
+                   0.5));
+  b.addJoint(joint("wrist", JointType::Revolute, "l4", "l5",
+                   pose(Vector3d(0.0, 0.0, 0.2), rpy(0.1, 0.2, 0.3)), Vector3d::UnitY()));
+  b.addJoint(joint("side_mount", JointType::Fixed, "l1", "side",
+                   pose(Vector3d(0.0, -0.3, 0.1), rpy(0.0, 0.0, 1.0))));
+  b.addFrame("tool", "l5", pose(Vector3d(0.1, 0.02, -0.03), rpy(0.2, 0.4, -0.1)));
+  b.addFrame("tool_tip", "tool", translation(0, 0, 0.05));
+  b.addFrame("marker", "l3", translation(0.01, 0.02, 0.03));
+  return b.build();
+}
+
+wbik::Model floatingBaseModel() {
+  wbik::ModelBuilder b;
+  for (const char* name : {"world", "torso", "arm", "leg"})
+    b.addLink({name});
+  b.addJoint(joint("free", JointType::Floating, "world", "torso",
+                   pose(Vector3d(0.1, 0.2, 0.8), rpy(0.1, -0.2, 0.3))));
+  b.addJoint(joint("shoulder", JointType::Revolute, "torso", "arm",
+                   pose(Vector3d(0.0, 0.2, 0.3), rpy(0.5, 0.0, 0.0)), Vector3d::UnitZ()));
+  b.addJoint(joint("hip", JointType::Prismatic, "torso", "leg", translation(0.0, -0.1, -0.2),
+                   Vector3d(0, 0, -1), -0.3, 0.1));
+  b.addFrame("hand", "arm", translation(0.3, 0.0, 0.0));
+  return b.build();
+}
+
+wbik::Model planarBaseModel() {
+  wbik::ModelBuilder b;
+  for (const char* name : {"ground", "sled", "arm"})
+    b.addLink({name});
+  b.addJoint(joint("slide", JointType::Planar, "ground", "sled",
+                   pose(Vector3d(0.3, -0.1, 0.2), rpy(0.4, 0.2, -0.3)), Vector3d(1, -2, 0.5)));
+  b.addJoint(joint("arm_joint", JointType::Revolute, "sled", "arm",
+                   pose(Vector3d(0.2, 0.0, 0.1), rpy(0.0, 0.6, 0.0)), Vector3d(0, 1, 1)));
+  b.addFrame("hand", "arm", translation(0.25, 0.05, 0.0));
+  return b.build();
+}
+
+// The paper's structure in miniature: a planar heel, an upper body floating relative to it.
+wbik::Model heelAndUpperBodyModel() {
+  wbik::ModelBuilder b;
+  for (const char* name : {"world", "heel", "upper_body", "head"})
+    b.addLink({name});
+  b.addJoint(
+      joint("heel", JointType::Planar, "world", "heel", Isometry3d::Identity(), Vector3d::UnitZ()));
+  b.addJoint(joint("upper_body", JointType::Floating, "heel", "upper_body",
+                   pose(Vector3d(0.0, 0.0, 0.6), rpy(0.0, 0.1, 0.0))));
+  b.addJoint(joint("head_pan", JointType::Revolute, "upper_body", "head", translation(0, 0, 0.4),
+                   Vector3d::UnitZ()));
+  b.addFrame("gaze", "head", translation(0.1, 0.0, 0.05));
+  return b.build();
+}
+
+// Mimic joints: two mimics of one master in another branch (one revolute, one prismatic, with
+// multipliers != 1 and offsets != 0) and a mimic of a mimic (continuous, skew axis).
+struct MimicModel {
+  static constexpr double kRevoluteMultiplier = -1.7, kRevoluteOffset = 0.3;
+  static constexpr double kPrismaticMultiplier = 0.4, kPrismaticOffset = -0.1;
+  static constexpr double kChainMultiplier = 2.0, kChainOffset = -0.2;
+
+  static wbik::Model build() {
+    wbik::ModelBuilder b;
+    for (const char* name : {"base", "a1", "a2", "b1", "b2", "b3", "b4"})
+      b.addLink({name});
+    b.addJoint(joint("master", JointType::Revolute, "base", "a1",
+                     pose(Vector3d(0.0, 0.2, 0.1), rpy(0.0, 0.0, 0.3)), Vector3d::UnitZ(), -1.5,
+                     1.5));
+    b.addJoint(
+        joint("a2j", JointType::Revolute, "a1", "a2", translation(0.3, 0, 0), Vector3d::UnitY()));
+    b.addJoint(joint("b1j", JointType::Revolute, "base", "b1",
+                     pose(Vector3d(0.0, -0.2, 0.1), rpy(0.2, 0.0, 0.0)), Vector3d::UnitZ()));
+    b.addJoint(mimicJoint(joint("b2j", JointType::Revolute, "b1", "b2",
+                                pose(Vector3d(0.25, 0, 0), rpy(0.0, 0.3, 0.0)), Vector3d::UnitX()),
+                          "master", kRevoluteMultiplier, kRevoluteOffset));
+    b.addJoint(mimicJoint(joint("b3j", JointType::Prismatic, "b2", "b3", translation(0.1, 0, 0.05),
+                                Vector3d::UnitY(), -1.0, 1.0),
+                          "master", kPrismaticMultiplier, kPrismaticOffset));
+    b.addJoint(mimicJoint(
+        joint("b4j", JointType::Continuous, "b3", "b4", translation(0, 0, 0.1), Vector3d(1, 1, 0)),
+        "b2j", kChainMultiplier, kChainOffset));
+    b.addFrame("a_tip", "a2", translation(0.2, 0, 0));
+    b.addFrame("b_tip", "b4", translation(0.15, 0.05, 0));
+    return b.build();
+  }
+};
+
+TEST(ForwardKinematics, MimicJointsFollowTheirMaster) {
+  const wbik::Model model = MimicModel::build();
+  ASSERT_EQ(model.nq(), 3) << "mimic joints are not coordinates";
+  wbik::Data data(model);
+  std::mt19937 rng(23);
+  using M = MimicModel;
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
+    wbik::forwardKinematics(model, data, q);
+    const double master = q[model.dofIndex("master")], b1 = q[model.dofIndex("b1j")];
+    const double b2 = M::kRevoluteMultiplier * master + M::kRevoluteOffset;
+    const double b3 = M::kPrismaticMultiplier * master + M::kPrismaticOffset;
+    const double b4 = M::kChainMultiplier * b2 + M::kChainOffset;
+    EXPECT_NEAR(data.joint_position[model.jointIndex("b2j")], b2, kHandTolerance);
+    EXPECT_NEAR(data.joint_position[model.jointIndex("b3j")], b3, kHandTolerance);
+    EXPECT_NEAR(data.joint_position[model.jointIndex("b4j")], b4, kHandTolerance);
+    const Isometry3d link_b1 =
+        pose(Vector3d(0.0, -0.2, 0.1), rpy(0.2, 0.0, 0.0)) * pose(Vector3d::Zero(), rotZ(b1));
+    const Isometry3d link_b2 =
+        link_b1 * pose(Vector3d(0.25, 0, 0), rpy(0.0, 0.3, 0.0)) * pose(Vector3d::Zero(), rotX(b2));
+    const Isometry3d link_b3 = link_b2 * translation(0.1, b3, 0.05);
+    // A turn about (1,1,0)/sqrt(2) is a turn about x after yawing the frame by 45 degrees.
+    const Matrix3d about_diagonal = rotZ(kPi / 4) * rotX(b4) * rotZ(-kPi / 4);
+    const Isometry3d link_b4 =
+        link_b3 * translation(0, 0, 0.1) * pose(Vector3d::Zero(), about_diagonal);
+    expectPoseNear(framePose(model, data, "b2"), link_b2, kHandTolerance, "b2");
+    expectPoseNear(framePose(model, data, "b3"), link_b3, kHandTolerance, "b3");
+    expectPoseNear(framePose(model, data, "b_tip"), link_b4 * translation(0.15, 0.05, 0),
+                   kHandTolerance, "b_tip");
+  }
+}
+
+// The same joint types, through the URDF loader.
+const char* const kEveryJointTypeUrdf = R"(<?xml version="1.0"?>
+<robot name="every_joint_type">
+  <link name="world"/>
+  <link name="body"><inertial><mass value="2.0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <link name="sled"/>
+  <link name="upper"/>
+  <link name="lower"/>
+  <link name="slider"/>
+  <link name="tool"/>
+  <link name="follower"/>
+  <joint name="free" type="floating">
+    <parent link="world"/><child link="body"/>
+    <origin xyz="0.1 0 0.5" rpy="0.1 0.2 0.3"/>
+  </joint>
+  <joint name="plane" type="planar">
+    <parent link="body"/><child link="sled"/>
+    <origin xyz="0 0.1 0.2" rpy="0.3 0 0"/>
+    <axis xyz="0 1 1"/>
+  </joint>
+  <joint name="hinge" type="revolute">
+    <parent link="sled"/><child link="upper"/>
+    <origin xyz="0.2 0 0" rpy="0 0.4 0"/>
+    <axis xyz="2 0 0"/>
+    <limit lower="-1.2" upper="0.8" effort="10" velocity="2"/>
+  </joint>
+  <joint name="spin" type="continuous">
+    <parent link="upper"/><child link="lower"/>
+    <origin xyz="0 0 0.3" rpy="0 0 -0.5"/>
+    <axis xyz="0 0 -1"/>
+  </joint>
+  <joint name="rail" type="prismatic">
+    <parent link="lower"/><child link="slider"/>
+    <origin xyz="0.1 0 0" rpy="0 0 0"/>
+    <axis xyz="1 1 1"/>
+    <limit lower="-0.2" upper="0.3" effort="10" velocity="1"/>
+  </joint>
+  <joint name="weld" type="fixed">
+    <parent link="slider"/><child link="tool"/>
+    <origin xyz="0 0.05 0.05" rpy="0.7 -0.2 0.1"/>
+  </joint>
+  <joint name="copy" type="revolute">
+    <parent link="body"/><child link="follower"/>
+    <origin xyz="-0.2 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="10" velocity="2"/>
+    <mimic joint="hinge" multiplier="-0.5" offset="0.2"/>
+  </joint>
+</robot>
+)";
+
+// ---------------------------------------------------------------------------------------------
+// Jacobians against central finite differences
+
+// Rotation vector of R (log map); accurate near the identity, where it is used.
+Vector3d rotationVector(const Matrix3d& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+struct Worst {
+  double error = 0.0;
+  std::string where;
+  void update(double e, int configuration, const std::string& frame) {
+    if (e > error || std::isnan(e)) {
+      error = e;
+      where = "configuration " + std::to_string(configuration) + ", frame '" + frame + "'";
+    }
+  }
+};
+
+double maxAbs(const Eigen::MatrixXd& m) {
+  return m.size() == 0 ? 0.0 : m.cwiseAbs().maxCoeff();
+}
+
+// Checks, at `configurations` random configurations and for every frame, against central finite
+// differences of forward kinematics:
+//   pointJacobian of an offset point, rotationJacobian (world angular velocity from the log of
+//   R(q + h e_i) R(q)^T), both halves of frameJacobian, and expressInFrame of the point and
+//   rotation Jacobians (in the frame's own axes and in another frame's axes).
+// Also checks that columns of coordinates off the frame's path to the root are exactly zero,
+// whatever the output held before, and that such coordinates indeed leave the frame in place.
+void expectJacobiansMatchFiniteDifferences(const wbik::Model& model, unsigned seed,
+                                           int configurations = 100) {
+  const int nv = model.nv();
+  const int nf = model.numFrames();
+  std::mt19937 rng(seed);
+  wbik::Data data(model), scratch(model);
+  const Vector3d offset(0.07, -0.04, 0.12);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Matrix3Xd Jp(3, nv), Jr(3, nv);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J6(6, nv);
+  Worst point, rotation, frame_linear, frame_angular, local_point, local_rotation, other_point;
+  long off_path_nonzero = 0, off_path_moving = 0;
+  std::string first_off_path;
+
+  for (int k = 0; k < configurations; ++k) {
+    const Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
+    wbik::forwardKinematics(model, data, q);
+    for (int f = 0; f < nf; ++f) {
+      const std::size_t uf = static_cast<std::size_t>(f);
+      const std::string& name = model.frame(f).name;
+      const Matrix3d R0 = data.frame_pose[uf].linear();
+      const Matrix3d Rg = data.frame_pose[static_cast<std::size_t>((f + 1) % nf)].linear();
+      auto kinematics = [&](const Eigen::VectorXd& x) {
+        wbik::forwardKinematics(model, scratch, x);
+        const Isometry3d& T = scratch.frame_pose[uf];
+        Eigen::VectorXd out(18);
+        out.segment<3>(0) = T * offset;
+        out.segment<3>(3) = T.translation();
+        out.segment<3>(6) = rotationVector(T.linear() * R0.transpose());  // world angular velocity
+        out.segment<3>(9) = R0.transpose() * (T * offset);
+        out.segment<3>(12) = rotationVector(R0.transpose() * T.linear());  // body angular velocity
+        out.segment<3>(15) = Rg.transpose() * (T * offset);
+        return out;
+      };
+      const Eigen::MatrixXd fd = wbik_test::finiteDifferenceJacobian(kinematics, q);
+
+      Jp.setConstant(nan);
+      Jr.setConstant(nan);
+      J6.setConstant(nan);
+      wbik::pointJacobian(model, data, f, offset, Jp);
+      wbik::rotationJacobian(model, data, f, Jr);
+      wbik::frameJacobian(model, data, f, J6);
+      point.update(maxAbs(Jp - fd.middleRows(0, 3)), k, name);
+      rotation.update(maxAbs(Jr - fd.middleRows(6, 3)), k, name);
+      frame_linear.update(maxAbs(J6.topRows<3>() - fd.middleRows(3, 3)), k, name);
+      frame_angular.update(maxAbs(J6.bottomRows<3>() - fd.middleRows(6, 3)), k, name);
+
+      Eigen::Matrix3Xd local = Jp;
+      wbik::expressInFrame(R0, local);
+      local_point.update(maxAbs(local - fd.middleRows(9, 3)), k, name);
+      local = Jr;
+      wbik::expressInFrame(R0, local);
+      local_rotation.update(maxAbs(local - fd.middleRows(12, 3)), k, name);
+      local = Jp;
+      wbik::expressInFrame(Rg, local);
+      other_point.update(maxAbs(local - fd.middleRows(15, 3)), k, name);
+
+      std::vector<bool> on_path(static_cast<std::size_t>(nv), false);
+      for (int j = model.frame(f).parent_joint; j >= 0;
+           j = model.parents()[static_cast<std::size_t>(j)])
+        on_path[static_cast<std::size_t>(model.jointDofs()[static_cast<std::size_t>(j)])] = true;
+      for (int c = 0; c < nv; ++c) {
+        if (on_path[static_cast<std::size_t>(c)]) continue;
+        const bool nonzero = !(Jp.col(c).array() == 0.0).all() ||
+                             !(Jr.col(c).array() == 0.0).all() || !(J6.col(c).array() == 0.0).all();
+        if (nonzero && off_path_nonzero++ == 0)
+          first_off_path = "frame '" + name + "', coordinate '" +
+                           model.dofNames()[static_cast<std::size_t>(c)] + "'";
+        if (!(fd.col(c).array() == 0.0).all()) ++off_path_moving;
+      }
+    }
+  }
+  const double tol = kFiniteDifferenceTolerance;
+  EXPECT_LT(point.error, tol) << "pointJacobian at " << point.where;
+  EXPECT_LT(rotation.error, tol) << "rotationJacobian at " << rotation.where;
+  EXPECT_LT(frame_linear.error, tol) << "frameJacobian (linear) at " << frame_linear.where;
+  EXPECT_LT(frame_angular.error, tol) << "frameJacobian (angular) at " << frame_angular.where;
+  EXPECT_LT(local_point.error, tol) << "expressInFrame (point, own axes) at " << local_point.where;
+  EXPECT_LT(local_rotation.error, tol)
+      << "expressInFrame (rotation, own axes) at " << local_rotation.where;
+  EXPECT_LT(other_point.error, tol)
+      << "expressInFrame (point, other frame's axes) at " << other_point.where;
+  EXPECT_EQ(off_path_nonzero, 0) << "non-zero column off the path to the root, first: "
+                                 << first_off_path;
+  EXPECT_EQ(off_path_moving, 0) << "a coordinate off the path moved the frame";
+  std::ostringstream summary;
+  summary << point.error << " " << rotation.error << " " << frame_linear.error << " "
+          << frame_angular.error << " " << local_point.error << " " << local_rotation.error << " "
+          << other_point.error;
+  ::testing::Test::RecordProperty("max_errors", summary.str());
+}
+
+TEST(Jacobians, SerialChainOfRevoluteContinuousFixedAndPrismaticJoints) {
+  expectJacobiansMatchFiniteDifferences(serialChainModel(), 101);
+}
+
+TEST(Jacobians, FloatingBaseWithEulerAngles) {
+  expectJacobiansMatchFiniteDifferences(floatingBaseModel(), 102);
+}
+
+TEST(Jacobians, FloatingBaseNearTheEulerSingularity) {
+  // At pitch +-pi/2 the Euler-angle Jacobian loses rank; it must still be the exact derivative.
+  const wbik::Model model = floatingBaseModel();
+  wbik::Data data(model), scratch(model);
+  Eigen::Matrix3Xd J(3, model.nv());
+  std::mt19937 rng(103);
+  for (double pitch : {kPi / 2, -kPi / 2}) {
+    Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
+    q[model.dofIndex("free_ry")] = pitch;
+    wbik::forwardKinematics(model, data, q);
+    const int hand = model.frameIndex("hand");
+    const Matrix3d R0 = data.frame_pose[static_cast<std::size_t>(hand)].linear();
+    wbik::rotationJacobian(model, data, hand, J);
+    const Eigen::MatrixXd fd = wbik_test::finiteDifferenceJacobian(
+        [&](const Eigen::VectorXd& x) {
+          wbik::forwardKinematics(model, scratch, x);
+          return Eigen::VectorXd(rotationVector(
+              scratch.frame_pose[static_cast<std::size_t>(hand)].linear() * R0.transpose()));
+        },
+        q);
+    EXPECT_LT(maxAbs(J - fd), kFiniteDifferenceTolerance);
+    // Yaw and roll axes are parallel there.
+    const Vector3d yaw = J.col(model.dofIndex("free_rz")), roll = J.col(model.dofIndex("free_rx"));
+    EXPECT_NEAR(yaw.cross(roll).norm(), 0.0, 1e-12);
+  }
+}
+
+TEST(Jacobians, PlanarBaseWithSkewNormal) {
+  expectJacobiansMatchFiniteDifferences(planarBaseModel(), 104);
+}
+
+TEST(Jacobians, PlanarHeelAndFloatingUpperBody) {
+  expectJacobiansMatchFiniteDifferences(heelAndUpperBodyModel(), 105);
+}
+
+TEST(Jacobians, MimicJointsInAnotherBranchThanTheirMaster) {
+  expectJacobiansMatchFiniteDifferences(MimicModel::build(), 106);
+}
+
+TEST(Jacobians, EveryJointTypeLoadedFromUrdf) {
+  const wbik::Model model = wbik::loadUrdfString(kEveryJointTypeUrdf);
+  ASSERT_EQ(model.nq(), 6 + 3 + 1 + 1 + 1);
+  expectJacobiansMatchFiniteDifferences(model, 107);
+}
+
+TEST(Jacobians, ColumnsFollowTheKinematicTreeOfTheMimicModel) {
+  // Which coordinates move which frame, by inspection of MimicModel.
+  const wbik::Model model = MimicModel::build();
+  const int master = model.dofIndex("master"), a2 = model.dofIndex("a2j"),
+            b1 = model.dofIndex("b1j");
+  wbik::Data data(model);
+  std::mt19937 rng(108);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, model.nv());
+  for (int k = 0; k < 20; ++k) {
+    wbik::forwardKinematics(model, data, wbik_test::randomConfiguration(model, rng));
+    wbik::frameJacobian(model, data, model.frameIndex("a_tip"), J);
+    EXPECT_GT(J.col(master).norm(), 0.0);
+    EXPECT_GT(J.col(a2).norm(), 0.0);
+    EXPECT_TRUE((J.col(b1).array() == 0.0).all());
+    wbik::frameJacobian(model, data, model.frameIndex("b_tip"), J);
+    EXPECT_GT(J.col(master).norm(), 0.0) << "the master drives the mimics in the other branch";
+    EXPECT_GT(J.col(b1).norm(), 0.0);
+    EXPECT_TRUE((J.col(a2).array() == 0.0).all());
+    wbik::frameJacobian(model, data, model.frameIndex("base"), J);
+    EXPECT_TRUE((J.array() == 0.0).all());
+  }
+}
+
+TEST(ExpressInFrame, IsTheInverseRotationAppliedToEveryColumn) {
+  std::mt19937 rng(109);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  for (int k = 0; k < 20; ++k) {
+    const Matrix3d R = rpy(angle(rng), angle(rng), angle(rng));
+    const Eigen::Matrix3Xd J = Eigen::Matrix3Xd::Random(3, 7);
+    Eigen::Matrix3Xd local = J;
+    wbik::expressInFrame(R, local);
+    for (int c = 0; c < 7; ++c)
+      for (int r = 0; r < 3; ++r)
+        EXPECT_NEAR(local(r, c), R.col(r).dot(J.col(c)), 1e-15);
+  }
+}
+
+}  // namespace
