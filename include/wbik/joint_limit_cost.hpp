@@ -1,0 +1,70 @@
+#pragma once
+// Joint-limit avoidance (eq. 4): the squared deviation of each coordinate from its zero point,
+// normalised by the distance from the zero point to the limit on the side the joint is on.
+
+#include <Eigen/Core>
+#include <stdexcept>
+
+#include "wbik/cost.hpp"
+
+namespace wbik {
+
+class JointLimitCost : public Cost {
+ public:
+  /// Uses the model's limits and zero points; unbounded coordinates (continuous joints, floating
+  /// bases) and coordinates with a zero-width side contribute nothing.
+  explicit JointLimitCost(const Model& model)
+      : zero_(model.zeroPoints()),
+        upper_span_(model.upperLimits() - model.zeroPoints()),
+        lower_span_(model.zeroPoints() - model.lowerLimits()),
+        weight_(Eigen::VectorXd::Ones(model.nv())) {
+    for (int i = 0; i < model.nv(); ++i)
+      if (!model.bounded()[static_cast<std::size_t>(i)]) weight_[i] = 0.0;
+  }
+
+  /// Per-coordinate weights (>= 0; 0 leaves a coordinate out, e.g. a floating base).
+  void setWeights(const Eigen::Ref<const Eigen::VectorXd>& weights) {
+    if (weights.size() != weight_.size() || !weights.allFinite() || (weights.array() < 0.0).any())
+      throw std::invalid_argument("JointLimitCost: weights must be nv finite values >= 0");
+    weight_ = weights;
+  }
+  const Eigen::VectorXd& weights() const { return weight_; }
+
+  /// H = 1/2 sum_i w_i ((q_i - q0_i) / (q_lim,i - q0_i))^2, q_lim the limit on q_i's side (eq. 4).
+  double value(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+    double h = 0.0;
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+      const double s = normalisedDeviation(i, q[i]);
+      h += 0.5 * weight_[i] * s * s;
+    }
+    return h;
+  }
+
+  /// dH/dq_i = w_i (q_i - q0_i) / (q_lim,i - q0_i)^2. Eq. 4 prints the denominator unsquared; the
+  /// square is what makes this the gradient of the cost the paper describes.
+  void gradient(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> g) const {
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+      const double span = q[i] >= zero_[i] ? upper_span_[i] : lower_span_[i];
+      g[i] = span > 0.0 ? weight_[i] * (q[i] - zero_[i]) / (span * span) : 0.0;
+    }
+  }
+
+  double value(const Model&, const Data&,
+               const Eigen::Ref<const Eigen::VectorXd>& q) const override {
+    return value(q);
+  }
+  void gradient(const Model&, const Data&, const Eigen::Ref<const Eigen::VectorXd>& q,
+                Eigen::Ref<Eigen::VectorXd> g) const override {
+    gradient(q, g);
+  }
+
+ private:
+  double normalisedDeviation(Eigen::Index i, double qi) const {
+    const double span = qi >= zero_[i] ? upper_span_[i] : lower_span_[i];
+    return span > 0.0 ? (qi - zero_[i]) / span : 0.0;
+  }
+
+  Eigen::VectorXd zero_, upper_span_, lower_span_, weight_;
+};
+
+}  // namespace wbik

@@ -1,0 +1,412 @@
+#pragma once
+// Velocity-level redundancy resolution after Liegeois (eq. 2-3):
+//   qdot = J# xdot - alpha N W^-1 (dH/dq)^T,  J# = W^-1 J^T (J W^-1 J^T)^-1,  N = E - J# J,
+// with held-out coordinates treated as an external disturbance, damping near singularities and
+// the displacement intervals of Section IV. Sizes are fixed at construction; step() and solve()
+// do not allocate, throw or print.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "wbik/cost.hpp"
+#include "wbik/data.hpp"
+#include "wbik/errors.hpp"
+#include "wbik/kinematics.hpp"
+#include "wbik/model.hpp"
+#include "wbik/task_set.hpp"
+
+namespace wbik {
+
+struct SolverOptions {
+  /// Fraction of the task error removed per step (1 = all of it to first order): the task-space
+  /// velocity is gain * error / dt.
+  double gain = 1.0;
+  /// Step width alpha of the null-space gradient descent (eq. 2), in 1/s.
+  double null_space_step = 1.0;
+  /// Damping starts when the smallest singular value of J W^-1/2 falls below this.
+  double singular_threshold = 1e-2;
+  /// Damping lambda^2 reached at a singular value of zero: lambda^2 = (1 - (s/t)^2) * max.
+  double max_damping = 1e-4;
+  /// Inverse coordinate weight W^-1 for unbounded revolute / prismatic coordinates.
+  double unbounded_revolute_range = 2.0 * 3.141592653589793;
+  double unbounded_prismatic_range = 1.0;
+  bool clamp_velocity = true;
+  bool clamp_position = true;
+};
+
+enum class StepCode {
+  Ok,
+  InvalidConfiguration,  // q has the wrong size or a non-finite entry
+  InvalidReference,      // a task's reference is NaN/Inf or out of its range
+  InvalidTimeStep,       // dt is not a positive finite number
+  InvalidVelocity,       // held-out velocities have the wrong size or a non-finite entry
+  SizeMismatch,          // solve(): J, xdot or the gradient do not fit the solver
+  TaskSetChanged,        // tasks were added after the solver was built: more rows than it holds
+  NumericalFailure,      // the task Jacobian is not finite (a task produced NaN); q is unchanged
+};
+
+inline const char* toString(StepCode code) {
+  switch (code) {
+    case StepCode::Ok:
+      return "ok";
+    case StepCode::InvalidConfiguration:
+      return "invalid configuration (size or non-finite entry)";
+    case StepCode::InvalidReference:
+      return "invalid task reference (non-finite or out of range)";
+    case StepCode::InvalidTimeStep:
+      return "invalid time step (must be positive and finite)";
+    case StepCode::InvalidVelocity:
+      return "invalid held-out velocity (size or non-finite entry)";
+    case StepCode::SizeMismatch:
+      return "size mismatch of Jacobian, task velocity or gradient";
+    case StepCode::TaskSetChanged:
+      return "task set has more rows than when the solver was built";
+    case StepCode::NumericalFailure:
+      return "numerical failure: the task Jacobian is not finite";
+  }
+  return "?";
+}
+
+struct SolverStatus {
+  StepCode code = StepCode::Ok;
+  int task_rows = 0;
+  /// Smallest singular value of J W^-1/2 (an inverse-iteration estimate), and the damping used.
+  double min_singular_value = 0.0;
+  double damping = 0.0;
+  bool damped = false;
+  bool velocity_clamped = false;
+  bool position_clamped = false;
+  bool ok() const { return code == StepCode::Ok; }
+};
+
+class Solver {
+ public:
+  /// `cost` may be null (no null-space motion, intervals stay at their reference); the model,
+  /// task set and cost must outlive the solver.
+  Solver(const Model& model, TaskSet& tasks, const Cost* cost, SolverOptions options = {})
+      : model_(model), tasks_(tasks), cost_(cost), options_(options) {
+    validate(options);
+    const int nv = model.nv();
+    const int m = std::max(tasks.maxDim(), 1);
+    capacity_ = m;
+    inverse_weight_.resize(nv);
+    for (int i = 0; i < nv; ++i) {
+      const std::size_t u = static_cast<std::size_t>(i);
+      const bool prismatic = isPrismatic(i);
+      inverse_weight_[i] = model.bounded()[u] ? model.upperLimits()[i] - model.lowerLimits()[i]
+                           : prismatic        ? options.unbounded_prismatic_range
+                                              : options.unbounded_revolute_range;
+    }
+    held_out_.assign(static_cast<std::size_t>(nv), false);
+    jacobian_.setZero(m, nv);
+    weighted_jacobian_.setZero(m, nv);
+    system_.setZero(m, m);
+    factor_.setZero(m, m);
+    softness_.setZero(m);
+    task_error_.setZero(m);
+    task_velocity_.setZero(m);
+    task_gradient_.setZero(m);
+    work_m_.setZero(m);
+    power_vector_ = Eigen::VectorXd::Ones(m).normalized();
+    gradient_.setZero(nv);
+    weighted_gradient_.setZero(nv);
+    qdot_.setZero(nv);
+    held_velocity_.setZero(nv);
+    work_nv_.setZero(nv);
+  }
+
+  const SolverOptions& options() const { return options_; }
+  /// Between steps; throws std::invalid_argument (and keeps the old options) on bad values.
+  void setOptions(const SolverOptions& options) {
+    validate(options);
+    options_ = options;
+  }
+
+  /// Coordinates the IK must not drive (the paper: the upper body's x and y, owned by the
+  /// balance controller). Their velocity is an input of step(); their effect on the tasks is
+  /// compensated ("regarded as external disturbance", Section II.B).
+  void setHeldOut(const std::vector<std::string>& dof_names) {
+    std::vector<bool> held(static_cast<std::size_t>(model_.nv()), false);
+    for (const std::string& name : dof_names)
+      held[static_cast<std::size_t>(model_.dofIndex(name))] = true;
+    held_out_ = held;
+  }
+  bool heldOut(int dof) const { return held_out_.at(static_cast<std::size_t>(dof)); }
+
+  /// The diagonal of W^-1 (default: each coordinate's work range upper - lower, so that joints
+  /// contribute according to their range). Entries must be finite and > 0.
+  void setInverseWeights(const Eigen::Ref<const Eigen::VectorXd>& inverse_weights) {
+    if (inverse_weights.size() != model_.nv() || !inverse_weights.allFinite() ||
+        (inverse_weights.array() <= 0.0).any())
+      throw std::invalid_argument("Solver: inverse weights must be nv finite values > 0");
+    inverse_weight_ = inverse_weights;
+  }
+  const Eigen::VectorXd& inverseWeights() const { return inverse_weight_; }
+
+  /// One closed-loop step at 1/dt: forward kinematics at q, task errors, intervals, the joint
+  /// velocity (eq. 2), velocity clamping, integration and position clamping. `q` is changed
+  /// only when the returned status is ok.
+  SolverStatus step(Data& data, Eigen::Ref<Eigen::VectorXd> q, double dt) {
+    return step(data, q, dt, Eigen::VectorXd::Map(held_velocity_.data(), 0));
+  }
+
+  /// As above, with the velocities of the held-out coordinates (nv entries; only the held-out
+  /// ones are read; an empty vector means zero).
+  SolverStatus step(Data& data, Eigen::Ref<Eigen::VectorXd> q, double dt,
+                    const Eigen::Ref<const Eigen::VectorXd>& held_out_velocity) {
+    SolverStatus status;
+    const int nv = model_.nv();
+    if (q.size() != nv || !q.allFinite()) return fail(status, StepCode::InvalidConfiguration);
+    if (!(dt > 0.0) || !std::isfinite(dt)) return fail(status, StepCode::InvalidTimeStep);
+    if (held_out_velocity.size() != 0 &&
+        (held_out_velocity.size() != nv || !held_out_velocity.allFinite()))
+      return fail(status, StepCode::InvalidVelocity);
+    if (tasks_.maxDim() > capacity_) return fail(status, StepCode::TaskSetChanged);
+    if (!tasks_.referencesValid()) return fail(status, StepCode::InvalidReference);
+
+    for (int i = 0; i < nv; ++i)
+      held_velocity_[i] = held_out_[static_cast<std::size_t>(i)] && held_out_velocity.size()
+                              ? held_out_velocity[i]
+                              : 0.0;
+
+    forwardKinematics(model_, data, q);
+    tasks_.resetCommands();
+    const int m = tasks_.update(model_, data, jacobian_);
+    status.task_rows = m;
+    if (cost_) {
+      cost_->gradient(model_, data, q, gradient_);
+    } else {
+      gradient_.setZero();
+    }
+
+    auto J = jacobian_.topRows(m);
+    if (!factorize(m, status)) return fail(status, StepCode::NumericalFailure);
+
+    if (cost_ && tasks_.hasIntervals()) {
+      // Eq. 9: dH/dx = grad(H)^T J#, i.e. (J#)^T grad(H) = (J W^-1 J^T)^-1 J W^-1 grad(H).
+      weighted_gradient_ = activeWeights().cwiseProduct(gradient_);
+      task_gradient_.head(m).noalias() = J.lazyProduct(weighted_gradient_);
+      solveInPlace(m, task_gradient_.head(m));
+      tasks_.applyIntervals(task_gradient_.head(m));
+    }
+
+    tasks_.error(task_error_.head(m));
+    if (!task_error_.head(m).allFinite()) return fail(status, StepCode::NumericalFailure);
+    task_velocity_.head(m) = (options_.gain / dt) * task_error_.head(m);
+    // Held-out motion disturbs the tasks; the IK compensates it (Section II.B).
+    task_velocity_.head(m).noalias() -= J.lazyProduct(held_velocity_);
+    jointVelocity(m, task_velocity_.head(m), gradient_, qdot_);
+    qdot_ += held_velocity_;
+
+    if (options_.clamp_velocity) status.velocity_clamped = clampVelocity(qdot_);
+    for (int i = 0; i < nv; ++i) {
+      double qi = q[i] + dt * qdot_[i];
+      if (options_.clamp_position && model_.bounded()[static_cast<std::size_t>(i)] &&
+          !held_out_[static_cast<std::size_t>(i)]) {
+        const double clamped = std::clamp(qi, model_.lowerLimits()[i], model_.upperLimits()[i]);
+        status.position_clamped |= clamped != qi;
+        qi = clamped;
+      }
+      q[i] = qi;
+    }
+    return status;
+  }
+
+  /// The lower-level solve for users with their own loop: qdot = J# xdot - alpha N W^-1 gradient
+  /// (eq. 2) for a given J (rows <= the task set's size, nv columns), with damping and held-out
+  /// coordinates (their qdot is 0) but no clamping.
+  SolverStatus solve(const Eigen::Ref<const Eigen::MatrixXd>& J,
+                     const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                     const Eigen::Ref<const Eigen::VectorXd>& gradient,
+                     Eigen::Ref<Eigen::VectorXd> qdot) {
+    SolverStatus status;
+    const int m = static_cast<int>(J.rows());
+    const int nv = model_.nv();
+    if (m > capacity_ || J.cols() != nv || xdot.size() != m || gradient.size() != nv ||
+        qdot.size() != nv)
+      return fail(status, StepCode::SizeMismatch);
+    if (!J.allFinite() || !xdot.allFinite() || !gradient.allFinite())
+      return fail(status, StepCode::InvalidReference);
+    status.task_rows = m;
+    jacobian_.topRows(m) = J;
+    softness_.head(m).setZero();
+    if (!factorize(m, status, false)) return fail(status, StepCode::NumericalFailure);
+    gradient_ = gradient;
+    jointVelocity(m, xdot, gradient_, qdot);
+    return status;
+  }
+
+  /// Buffers of the last step, for logging and tests.
+  const Eigen::MatrixXd& jacobian() const { return jacobian_; }
+  const Eigen::VectorXd& jointVelocity() const { return qdot_; }
+  const Eigen::VectorXd& taskError() const { return task_error_; }
+  /// dH/dx of the last step's rows (eq. 9), computed when an interval is attached.
+  const Eigen::VectorXd& taskGradient() const { return task_gradient_; }
+
+ private:
+  static void validate(const SolverOptions& o) {
+    auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+    if (!positive(o.gain) || o.gain > 1.0)
+      throw std::invalid_argument("SolverOptions: gain must be in (0, 1]");
+    if (!std::isfinite(o.null_space_step) || o.null_space_step < 0.0)
+      throw std::invalid_argument("SolverOptions: null_space_step must be finite and >= 0");
+    if (!std::isfinite(o.singular_threshold) || o.singular_threshold < 0.0 ||
+        !std::isfinite(o.max_damping) || o.max_damping < 0.0)
+      throw std::invalid_argument("SolverOptions: damping parameters must be finite and >= 0");
+    if (!positive(o.unbounded_revolute_range) || !positive(o.unbounded_prismatic_range))
+      throw std::invalid_argument("SolverOptions: unbounded ranges must be finite and > 0");
+  }
+
+  bool isPrismatic(int dof) const {
+    for (int j = 0; j < model_.numJoints(); ++j)
+      if (model_.jointDofs()[static_cast<std::size_t>(j)] == dof)
+        return model_.jointTypes()[static_cast<std::size_t>(j)] == ElementaryJointType::Prismatic;
+    return false;
+  }
+
+  SolverStatus fail(SolverStatus& status, StepCode code) const {
+    status.code = code;
+    return status;
+  }
+
+  // W^-1 with held-out coordinates removed from the inversion (their weight is zero).
+  const Eigen::VectorXd& activeWeights() {
+    for (Eigen::Index i = 0; i < inverse_weight_.size(); ++i)
+      work_nv_[i] = held_out_[static_cast<std::size_t>(i)] ? 0.0 : inverse_weight_[i];
+    return work_nv_;
+  }
+
+  // Factorises J W^-1 J^T (+ row softness + singularity damping) into factor_ (lower Cholesky).
+  bool factorize(int m, SolverStatus& status, bool with_softness = true) {
+    auto J = jacobian_.topRows(m);
+    if (!J.allFinite()) return false;
+    if (m == 0) {
+      status.min_singular_value = std::numeric_limits<double>::infinity();
+      return true;
+    }
+    const Eigen::VectorXd& w = activeWeights();
+    weighted_jacobian_.topRows(m) = J * w.asDiagonal();
+    auto A = system_.topLeftCorner(m, m);
+    A.noalias() = weighted_jacobian_.topRows(m).lazyProduct(J.transpose());
+    if (with_softness) {
+      tasks_.rowSoftness(softness_.head(m));
+      const double floor = 1e-12 * std::max(1.0, A.diagonal().maxCoeff());
+      for (int r = 0; r < m; ++r)
+        A(r, r) += softness_[r] * std::max(A(r, r), floor);
+    }
+    // Smallest eigenvalue of A (= smallest squared singular value of J W^-1/2), by inverse
+    // iteration warm-started from the previous step's vector.
+    double lambda_min = 0.0;
+    if (cholesky(m, 0.0)) {
+      auto v = power_vector_.head(m);
+      if (!(v.norm() > 0.5)) v.setOnes(), v.normalize();
+      for (int k = 0; k < 3; ++k) {
+        solveInPlace(m, v);
+        const double n = v.norm();
+        if (!(n > 0.0) || !std::isfinite(n)) break;
+        v /= n;
+      }
+      work_m_.head(m).noalias() = A.template selfadjointView<Eigen::Lower>() * v;
+      lambda_min = std::max(0.0, v.dot(work_m_.head(m)));
+    }
+    const double s = std::sqrt(lambda_min);
+    status.min_singular_value = s;
+    double damping = 0.0;
+    if (s < options_.singular_threshold) {
+      const double r = options_.singular_threshold > 0.0 ? s / options_.singular_threshold : 0.0;
+      damping = (1.0 - r * r) * options_.max_damping;
+    }
+    // A must factorise; if it still does not (more rows than DoFs, duplicated tasks), add more.
+    double extra = damping;
+    bool factorized = cholesky(m, extra);
+    for (int k = 0; k < 200 && !factorized; ++k) {
+      extra = std::max(2.0 * extra, 1e-12 + options_.max_damping);
+      factorized = cholesky(m, extra);
+    }
+    status.damping = extra;
+    status.damped = extra > 0.0;
+    return factorized;
+  }
+
+  // Scales the solver's share of qdot uniformly (keeping its direction) into the velocity limits.
+  bool clampVelocity(Eigen::VectorXd& qdot) const {
+    double scale = 1.0;
+    const Eigen::VectorXd& limit = model_.velocityLimits();
+    for (Eigen::Index i = 0; i < qdot.size(); ++i) {
+      const double own = qdot[i] - held_velocity_[i];
+      if (std::abs(own) > limit[i]) scale = std::min(scale, limit[i] / std::abs(own));
+    }
+    if (scale >= 1.0) return false;
+    for (Eigen::Index i = 0; i < qdot.size(); ++i)
+      qdot[i] = held_velocity_[i] + scale * (qdot[i] - held_velocity_[i]);
+    return true;
+  }
+
+  // In-place Cholesky of system_ + lambda2 I into factor_ (lower). False when not positive
+  // definite.
+  bool cholesky(int m, double lambda2) {
+    auto L = factor_.topLeftCorner(m, m);
+    const auto A = system_.topLeftCorner(m, m);
+    for (int j = 0; j < m; ++j) {
+      double d = A(j, j) + lambda2;
+      for (int k = 0; k < j; ++k)
+        d -= L(j, k) * L(j, k);
+      if (!(d > 1e-14 * (1.0 + std::abs(A(j, j))))) return false;
+      const double ljj = std::sqrt(d);
+      L(j, j) = ljj;
+      for (int i = j + 1; i < m; ++i) {
+        double x = A(i, j);
+        for (int k = 0; k < j; ++k)
+          x -= L(i, k) * L(j, k);
+        L(i, j) = x / ljj;
+      }
+    }
+    return true;
+  }
+
+  // b <- (L L^T)^-1 b.
+  template <typename Vector>
+  void solveInPlace(int m, Vector&& b) const {
+    const auto L = factor_.topLeftCorner(m, m);
+    L.template triangularView<Eigen::Lower>().solveInPlace(b);
+    L.transpose().template triangularView<Eigen::Upper>().solveInPlace(b);
+  }
+
+  // qdot = W^-1 J^T y + (-alpha) (W^-1 g - W^-1 J^T (A^-1 J W^-1 g)), y = A^-1 xdot (eq. 2-3),
+  // without forming J# or N.
+  template <typename Out>
+  void jointVelocity(int m, const Eigen::Ref<const Eigen::VectorXd>& xdot,
+                     const Eigen::VectorXd& gradient, Out&& qdot) {
+    auto J = jacobian_.topRows(m);
+    const Eigen::VectorXd& w = activeWeights();
+    auto y = work_m_.head(m);
+    y = xdot;
+    const double alpha = options_.null_space_step;
+    if (alpha > 0.0) {
+      weighted_gradient_ = w.cwiseProduct(gradient);
+      // y = A^-1 (xdot + alpha J W^-1 g); qdot = W^-1 J^T y - alpha W^-1 g.
+      y.noalias() += alpha * J.lazyProduct(weighted_gradient_);
+    }
+    solveInPlace(m, y);
+    qdot.noalias() = weighted_jacobian_.topRows(m).transpose().lazyProduct(y);
+    if (alpha > 0.0) qdot -= alpha * weighted_gradient_;
+  }
+
+  const Model& model_;
+  TaskSet& tasks_;
+  const Cost* cost_;
+  SolverOptions options_;
+  int capacity_ = 0;
+  Eigen::VectorXd inverse_weight_;
+  std::vector<bool> held_out_;
+  Eigen::MatrixXd jacobian_, weighted_jacobian_, system_, factor_;
+  Eigen::VectorXd softness_, task_error_, task_velocity_, task_gradient_, work_m_, power_vector_;
+  Eigen::VectorXd gradient_, weighted_gradient_, qdot_, held_velocity_, work_nv_;
+};
+
+}  // namespace wbik
