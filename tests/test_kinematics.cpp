@@ -642,6 +642,42 @@ TEST(Jacobians, EveryJointTypeLoadedFromUrdf) {
   expectJacobiansMatchFiniteDifferences(model, 107);
 }
 
+TEST(Jacobians, AsimoModel) {
+  const wbik::Model& model = wbik_test::asimo();
+  ASSERT_EQ(model.nq(), 21);
+  expectJacobiansMatchFiniteDifferences(model, 110);
+}
+
+TEST(Jacobians, AsimoModelOnAnExtraFloatingRoot) {
+  wbik::UrdfOptions options;
+  options.root_joint = wbik::RootJoint::Floating;
+  const wbik::Model model = wbik::loadUrdfFile(wbik_test::modelPath("asimo21.urdf"), options);
+  ASSERT_EQ(model.nq(), 27);
+  expectJacobiansMatchFiniteDifferences(model, 111);
+}
+
+TEST(Jacobians, AsimoHandsDependOnlyOnTheirOwnArmAndTheTrunk) {
+  const wbik::Model& model = wbik_test::asimo();
+  wbik::Data data(model);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, model.nv());
+  std::mt19937 rng(112);
+  for (int k = 0; k < 20; ++k) {
+    wbik::forwardKinematics(model, data, wbik_test::randomConfiguration(model, rng));
+    for (const char side : {'l', 'r'}) {
+      const char other = side == 'l' ? 'r' : 'l';
+      wbik::frameJacobian(model, data, model.frameIndex(std::string(1, side) + "_hand_ref"), J);
+      for (int c = 0; c < model.nv(); ++c) {
+        const std::string& dof = model.dofNames()[static_cast<std::size_t>(c)];
+        const bool foreign = dof[0] == other || dof.rfind("head_", 0) == 0;
+        if (foreign)
+          EXPECT_TRUE((J.col(c).array() == 0.0).all()) << side << " hand, " << dof;
+        else
+          EXPECT_GT(J.col(c).norm(), 0.0) << side << " hand, " << dof;
+      }
+    }
+  }
+}
+
 TEST(Jacobians, ColumnsFollowTheKinematicTreeOfTheMimicModel) {
   // Which coordinates move which frame, by inspection of MimicModel.
   const wbik::Model model = MimicModel::build();
