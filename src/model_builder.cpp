@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -31,6 +34,18 @@ const char* typeName(JointType t) {
       return "planar";
   }
   return "?";
+}
+
+// Shortest text that reads back as the same double ("0.1", not "0.100000").
+std::string number(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", x);
+  for (int digits = 1; digits < 17; ++digits) {
+    char shorter[32];
+    std::snprintf(shorter, sizeof shorter, "%.*g", digits, x);
+    if (std::strtod(shorter, nullptr) == x) return shorter;
+  }
+  return text;
 }
 
 bool isSingleDof(JointType t) {
@@ -145,8 +160,8 @@ Model ModelBuilder::build() const {
       if (!std::isfinite(j.lower) || !std::isfinite(j.upper))
         fail(what + " needs finite position limits (use a continuous joint for none)");
       if (j.lower > j.upper)
-        fail(what + " has lower limit " + std::to_string(j.lower) + " above upper limit " +
-             std::to_string(j.upper));
+        fail(what + " has lower limit " + number(j.lower) + " above upper limit " +
+             number(j.upper));
     }
     if (j.velocity < 0.0) fail(what + " has a negative velocity limit");
     if (j.mimic) {
@@ -201,76 +216,103 @@ Model ModelBuilder::build() const {
   };
 
   const double inf = std::numeric_limits<double>::infinity();
-  std::function<void(std::size_t, int, const Eigen::Isometry3d&, int)> visit =
-      [&](std::size_t link, int parent_joint, const Eigen::Isometry3d& placement, int depth) {
-        if (depth > 100000) fail("the kinematic tree is too deep");
-        const LinkSpec& l = s.links[link];
-        Frame f;
-        f.name = l.name;
-        f.parent_joint = parent_joint;
-        f.placement = placement;
-        f.type = FrameType::Body;
-        f.mass = l.mass;
-        f.center_of_mass = l.center_of_mass;
-        f.inertia = l.inertia;
-        m.frames_.push_back(f);
-        for (std::size_t ji : children[link]) {
-          const JointSpec& j = s.joints[ji];
-          const std::size_t child = link_of.at(j.child);
-          const Eigen::Isometry3d T = placement * j.origin;
-          const Eigen::Vector3d& a = unit_axes[ji];
-          const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
-          using E = ElementaryJointType;
-          int last = parent_joint;
-          switch (j.type) {
-            case JointType::Fixed:
-              visit(child, parent_joint, T, depth + 1);
-              continue;
-            case JointType::Revolute:
-            case JointType::Continuous:
-            case JointType::Prismatic: {
-              const bool bounded = j.type != JointType::Continuous;
-              const E type = j.type == JointType::Prismatic ? E::Prismatic : E::Revolute;
-              if (j.mimic) {
-                auto [index, lo, hi, vel] =
-                    addElementary(j.name, type, parent_joint, T, a, bounded, 0, 0, 0);
-                (void)lo, (void)hi, (void)vel;
-                m.dof_names_.pop_back();
-                m.bounded_.pop_back();
-                m.joint_dofs_.back() = -1;
-                mimics.push_back(PendingMimic{index, j.name, *j.mimic});
-                last = index;
-              } else {
-                last = addDof(j.name, type, parent_joint, T, a, bounded, bounded ? j.lower : -inf,
-                              bounded ? j.upper : inf, j.velocity);
-              }
-              single_dof_joint[j.name] = last;
-              break;
-            }
-            case JointType::Floating: {
-              // Translations along the parent's axes, then z-y-x Euler angles (URDF rpy order).
-              const char* names[6] = {"_tx", "_ty", "_tz", "_rz", "_ry", "_rx"};
-              const int axes[6] = {0, 1, 2, 2, 1, 0};
-              for (int k = 0; k < 6; ++k)
-                last = addDof(j.name + names[k], k < 3 ? E::Prismatic : E::Revolute, last,
-                              k == 0 ? T : I, Eigen::Vector3d::Unit(axes[k]), false, -inf, inf,
-                              j.velocity);
-              break;
-            }
-            case JointType::Planar: {
-              Eigen::Vector3d u, v;
-              planeBasis(a, u, v);
-              last = addDof(j.name + "_tx", E::Prismatic, last, T, u, false, -inf, inf, j.velocity);
-              last = addDof(j.name + "_ty", E::Prismatic, last, I, v, false, -inf, inf, j.velocity);
-              last = addDof(j.name + "_rz", E::Revolute, last, I, a, false, -inf, inf, j.velocity);
-              break;
-            }
-          }
-          visit(child, last, I, depth + 1);
+  auto addBody = [&](std::size_t link, int parent_joint, const Eigen::Isometry3d& placement) {
+    const LinkSpec& l = s.links[link];
+    Frame f;
+    f.name = l.name;
+    f.parent_joint = parent_joint;
+    f.placement = placement;
+    f.type = FrameType::Body;
+    f.mass = l.mass;
+    f.center_of_mass = l.center_of_mass;
+    f.inertia = l.inertia;
+    m.frames_.push_back(f);
+  };
+
+  // Depth-first from the root with an explicit stack (a recursion would overflow the call stack on
+  // long chains); children are pushed in reverse so that they are visited in declaration order.
+  struct PendingJoint {
+    std::size_t joint;
+    int parent_joint;                  // elementary joint the parent link moves with
+    Eigen::Isometry3d link_placement;  // parent link frame in that joint's frame
+  };
+  std::vector<PendingJoint> stack;
+  auto pushChildren = [&](std::size_t link, int parent_joint, const Eigen::Isometry3d& placement) {
+    for (auto it = children[link].rbegin(); it != children[link].rend(); ++it)
+      stack.push_back(PendingJoint{*it, parent_joint, placement});
+  };
+  const std::size_t root = link_of.at(roots.front());
+  addBody(root, -1, Eigen::Isometry3d::Identity());
+  pushChildren(root, -1, Eigen::Isometry3d::Identity());
+  while (!stack.empty()) {
+    const PendingJoint pending = stack.back();
+    stack.pop_back();
+    const std::size_t ji = pending.joint;
+    const JointSpec& j = s.joints[ji];
+    const std::size_t child = link_of.at(j.child);
+    const Eigen::Isometry3d T = pending.link_placement * j.origin;
+    const Eigen::Vector3d& a = unit_axes[ji];
+    const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+    using E = ElementaryJointType;
+    int last = pending.parent_joint;
+    switch (j.type) {
+      case JointType::Fixed:
+        addBody(child, last, T);
+        pushChildren(child, last, T);
+        continue;
+      case JointType::Revolute:
+      case JointType::Continuous:
+      case JointType::Prismatic: {
+        const bool bounded = j.type != JointType::Continuous;
+        const E type = j.type == JointType::Prismatic ? E::Prismatic : E::Revolute;
+        if (j.mimic) {
+          // A mimic joint has no coordinate of its own (and its own limits are not used).
+          auto [index, lo, hi, vel] = addElementary(j.name, type, last, T, a, bounded, 0, 0, 0);
+          (void)lo, (void)hi, (void)vel;
+          m.dof_names_.pop_back();
+          m.bounded_.pop_back();
+          m.joint_dofs_.back() = -1;
+          mimics.push_back(PendingMimic{index, j.name, *j.mimic});
+          last = index;
+        } else {
+          last = addDof(j.name, type, last, T, a, bounded, bounded ? j.lower : -inf,
+                        bounded ? j.upper : inf, j.velocity);
         }
-      };
-  visit(link_of.at(roots.front()), -1, Eigen::Isometry3d::Identity(), 0);
+        single_dof_joint[j.name] = last;
+        break;
+      }
+      case JointType::Floating: {
+        // Translations along the parent's axes, then z-y-x Euler angles (URDF rpy order).
+        const char* names[6] = {"_tx", "_ty", "_tz", "_rz", "_ry", "_rx"};
+        const int axes[6] = {0, 1, 2, 2, 1, 0};
+        for (int k = 0; k < 6; ++k)
+          last = addDof(j.name + names[k], k < 3 ? E::Prismatic : E::Revolute, last, k == 0 ? T : I,
+                        Eigen::Vector3d::Unit(axes[k]), false, -inf, inf, j.velocity);
+        break;
+      }
+      case JointType::Planar: {
+        Eigen::Vector3d u, v;
+        planeBasis(a, u, v);
+        last = addDof(j.name + "_tx", E::Prismatic, last, T, u, false, -inf, inf, j.velocity);
+        last = addDof(j.name + "_ty", E::Prismatic, last, I, v, false, -inf, inf, j.velocity);
+        last = addDof(j.name + "_rz", E::Revolute, last, I, a, false, -inf, inf, j.velocity);
+        break;
+      }
+    }
+    addBody(child, last, I);
+    pushChildren(child, last, I);
+  }
   if (m.frames_.size() != s.links.size()) fail("some links are not connected to the root");
+
+  // Floating and planar joints name their coordinates "<joint>_tx" etc., which may clash with
+  // the name of another joint; name look-ups must stay unambiguous.
+  {
+    std::unordered_set<std::string> names;
+    for (const std::string& name : m.joint_names_)
+      if (!names.insert(name).second)
+        fail("the joint coordinate name '" + name +
+             "' is used twice (floating and planar joints name theirs <joint>_tx, _ty, ...)");
+  }
 
   // Mimic joints follow their master's coordinate; chains of mimics are composed.
   std::unordered_map<std::string, const PendingMimic*> mimic_of;
@@ -289,6 +331,10 @@ Model ModelBuilder::build() const {
     }
     const auto it = single_dof_joint.find(master);
     if (it == single_dof_joint.end()) {
+      for (const JointSpec& j : s.joints)
+        if (j.name == master)
+          fail("joint '" + p.joint_name + "' mimics the " + typeName(j.type) + " joint '" + master +
+               "'; only revolute, continuous and prismatic joints can be mimicked");
       std::vector<std::string> candidates;
       for (const auto& kv : single_dof_joint)
         candidates.push_back(kv.first);
@@ -332,11 +378,13 @@ Model ModelBuilder::build() const {
   }
 
   for (const auto& [name, q0] : s.zero_points) {
+    if (!m.hasDof(name))
+      fail("zero point for an " + unknownNameMessage("joint coordinate", name, m.dof_names_));
     const int i = m.dofIndex(name);
     if (!std::isfinite(q0)) fail("zero point of '" + name + "' is not finite");
     if (m.bounded_[static_cast<std::size_t>(i)] && (q0 < m.lower_[i] || q0 > m.upper_[i]))
-      fail("zero point " + std::to_string(q0) + " of '" + name + "' lies outside its limits [" +
-           std::to_string(m.lower_[i]) + ", " + std::to_string(m.upper_[i]) + "]");
+      fail("zero point " + number(q0) + " of '" + name + "' lies outside its limits [" +
+           number(m.lower_[i]) + ", " + number(m.upper_[i]) + "]");
     m.zero_points_[i] = q0;
   }
   return m;

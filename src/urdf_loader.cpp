@@ -3,6 +3,9 @@
 #include <console_bridge/console.h>
 
 #include <urdf_parser/urdf_parser.h>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <sstream>
@@ -13,15 +16,84 @@
 namespace wbik {
 namespace {
 
-// Collects urdfdom's console messages so that they become part of the ModelError's text instead
-// of going to stderr. console_bridge has one global handler, hence the mutex.
-class MessageCollector : public console_bridge::OutputHandler {
+// Receives urdfdom's console messages during a parse so that they end up in the ModelError's text
+// instead of on stderr. console_bridge keeps one global handler and one "previous" slot, which
+// still points here after a parse; so this object lives for the whole program and, outside a
+// parse, prints like console_bridge's default handler.
+class UrdfdomConsole : public console_bridge::OutputHandler {
  public:
-  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN)
-      messages += (messages.empty() ? "" : "; ") + text;
+  static UrdfdomConsole& instance() {
+    static UrdfdomConsole* console = new UrdfdomConsole;  // never destroyed, see above
+    return *console;
   }
-  std::string messages;
+
+  void log(const std::string& text, console_bridge::LogLevel level, const char* filename,
+           int line) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!capturing_) {
+      fallback_.log(text, level, filename, line);
+      return;
+    }
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_WARN) return;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) had_error_ = true;
+    messages_ += (messages_.empty() ? "" : "; ") + text;
+  }
+
+  void startCapture() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    capturing_ = true;
+    had_error_ = false;
+    messages_.clear();
+  }
+  void stopCapture() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    capturing_ = false;
+  }
+  std::string messages() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return messages_;
+  }
+  bool hadError() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return had_error_;
+  }
+
+ private:
+  UrdfdomConsole() = default;
+  std::mutex mutex_;  // console_bridge may call log() from any thread
+  console_bridge::OutputHandlerSTD fallback_;
+  bool capturing_ = false;
+  bool had_error_ = false;
+  std::string messages_;
+};
+
+// Captures urdfdom's messages while it lives and then puts back the application's console_bridge
+// handler and log level. Only one may exist at a time (hold parserMutex()).
+class CapturedConsole {
+ public:
+  CapturedConsole()
+      : saved_handler_(console_bridge::getOutputHandler()),
+        saved_level_(console_bridge::getLogLevel()) {
+    UrdfdomConsole::instance().startCapture();
+    console_bridge::useOutputHandler(&UrdfdomConsole::instance());
+    // Debug chatter is not needed; warnings and errors must arrive even if the application
+    // silenced console_bridge.
+    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_WARN);
+  }
+  ~CapturedConsole() {
+    console_bridge::setLogLevel(saved_level_);
+    console_bridge::useOutputHandler(saved_handler_);
+    UrdfdomConsole::instance().stopCapture();
+  }
+  CapturedConsole(const CapturedConsole&) = delete;
+  CapturedConsole& operator=(const CapturedConsole&) = delete;
+
+  std::string messages() const { return UrdfdomConsole::instance().messages(); }
+  bool hadError() const { return UrdfdomConsole::instance().hadError(); }
+
+ private:
+  console_bridge::OutputHandler* saved_handler_;
+  console_bridge::LogLevel saved_level_;
 };
 
 std::mutex& parserMutex() {
@@ -92,6 +164,9 @@ ModelSpec toSpec(const urdf::ModelInterface& urdf_model, const std::string& sour
     j.origin = toIsometry(joint->parent_to_joint_origin_transform);
     j.axis = Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z);
     if (joint->limits) {
+      // A continuous joint's lower/upper are meaningless (urdfdom defaults them to 0); only its
+      // velocity limit counts. velocity="0", often written for "unknown", means no limit (see
+      // ModelBuilder).
       if (j.type == JointType::Revolute || j.type == JointType::Prismatic) {
         j.lower = joint->limits->lower;
         j.upper = joint->limits->upper;
@@ -120,30 +195,35 @@ ModelSpec toSpec(const urdf::ModelInterface& urdf_model, const std::string& sour
 
 ModelSpec parse(const std::string& xml, const std::string& source, const UrdfOptions& options) {
   std::lock_guard<std::mutex> lock(parserMutex());
-  MessageCollector collector;
-  console_bridge::useOutputHandler(&collector);
   urdf::ModelInterfaceSharedPtr parsed;
+  CapturedConsole console;
+  auto details = [&] {
+    return console.messages().empty() ? std::string() : " (" + console.messages() + ")";
+  };
   try {
     parsed = urdf::parseURDF(xml);
   } catch (const std::exception& e) {
-    console_bridge::restorePreviousOutputHandler();
-    throw ModelError(source + ": " + e.what());
+    throw ModelError(source + ": not a valid URDF: " + e.what() + details());
   }
-  console_bridge::restorePreviousOutputHandler();
-  if (!parsed)
-    throw ModelError(
-        source + ": not a valid URDF" +
-        (collector.messages.empty() ? std::string() : " (" + collector.messages + ")"));
+  // urdfdom skips some broken elements (an <inertial> without <mass>, an unparsable number in
+  // one) with an error message but still returns a model; that model would be silently wrong.
+  if (!parsed || console.hadError()) throw ModelError(source + ": not a valid URDF" + details());
   return toSpec(*parsed, source, options);
 }
 
 }  // namespace
 
 ModelSpec parseUrdfFile(const std::string& path, const UrdfOptions& options) {
-  std::ifstream file(path);
-  if (!file) throw ModelError("cannot open URDF file '" + path + "'");
+  std::error_code error;
+  if (!std::filesystem::exists(path, error))
+    throw ModelError("cannot open URDF file '" + path + "': no such file");
+  if (std::filesystem::is_directory(path, error))
+    throw ModelError("cannot open URDF file '" + path + "': it is a directory");
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw ModelError("cannot open URDF file '" + path + "': " + std::strerror(errno));
   std::stringstream buffer;
   buffer << file.rdbuf();
+  if (file.bad()) throw ModelError("cannot read URDF file '" + path + "'");
   return parse(buffer.str(), path, options);
 }
 
