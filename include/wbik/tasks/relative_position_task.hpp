@@ -1,0 +1,106 @@
+#pragma once
+// The difference between points on two frames (Section III.A), e.g. bottle tip minus glass
+// orifice: bimanual tasks specified without closing the kinematic chain by constraints.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "wbik/kinematics.hpp"
+#include "wbik/task.hpp"
+#include "wbik/tasks/axes.hpp"
+
+namespace wbik {
+
+/// x_diff = R_f^T (x_b - x_g) (eq. 5, projected into frame f; f = world: R_f = I), restricted
+/// to the selected axes. The command is a difference vector; error() is x_cmd - x_diff.
+class RelativePositionTask : public VectorTask {
+ public:
+  /// Point `point_b` on `frame_b` minus point `point_g` on `frame_g` (points in their frames'
+  /// coordinates), projected into `projected_in` ("" = world; either effector or any other
+  /// frame). Unknown names throw ModelError; non-finite points throw std::invalid_argument.
+  RelativePositionTask(const Model& model, std::string_view frame_b, const Eigen::Vector3d& point_b,
+                       std::string_view frame_g, const Eigen::Vector3d& point_g,
+                       std::string_view projected_in = "", Axes axes = Axes());
+  /// The two frames' origins.
+  RelativePositionTask(const Model& model, std::string_view frame_b, std::string_view frame_g,
+                       std::string_view projected_in = "", Axes axes = Axes())
+      : RelativePositionTask(model, frame_b, Eigen::Vector3d::Zero(), frame_g,
+                             Eigen::Vector3d::Zero(), projected_in, axes) {}
+
+  void update(const Model& model, const Data& data, Eigen::Ref<Eigen::MatrixXd> jacobian) override;
+
+  int frameB() const { return frame_b_; }
+  int frameG() const { return frame_g_; }
+  /// The projection frame, -1 for the world.
+  int projectionFrame() const { return projection_frame_; }
+  const Eigen::Vector3d& pointB() const { return point_b_; }
+  const Eigen::Vector3d& pointG() const { return point_g_; }
+  Axes axes() const { return axes_; }
+
+ private:
+  static std::string makeName(std::string_view frame_b, std::string_view frame_g,
+                              std::string_view projected_in, Axes axes) {
+    std::string name = "relative_position(" + std::string(frame_b) + " - " + std::string(frame_g);
+    if (!projected_in.empty()) name += " in " + std::string(projected_in);
+    if (axes != Axes::all()) name += ", " + axes.toString();
+    return name + ")";
+  }
+
+  int frame_b_, frame_g_;
+  int projection_frame_;
+  Eigen::Vector3d point_b_, point_g_;
+  Axes axes_;
+  std::array<int, 3> rows_;
+  Eigen::Matrix3Xd jacobian_b_, jacobian_g_;  // world point Jacobians
+  Eigen::Matrix3Xd projection_rotation_;      // J_Rf, world angular velocity of f
+};
+
+inline RelativePositionTask::RelativePositionTask(const Model& model, std::string_view frame_b,
+                                                  const Eigen::Vector3d& point_b,
+                                                  std::string_view frame_g,
+                                                  const Eigen::Vector3d& point_g,
+                                                  std::string_view projected_in, Axes axes)
+    : VectorTask(makeName(frame_b, frame_g, projected_in, axes), axes.count(), axes.count()),
+      frame_b_(model.frameIndex(frame_b)),
+      frame_g_(model.frameIndex(frame_g)),
+      projection_frame_(projected_in.empty() ? -1 : model.frameIndex(projected_in)),
+      point_b_(point_b),
+      point_g_(point_g),
+      axes_(axes),
+      rows_(axes.indices()),
+      jacobian_b_(Eigen::Matrix3Xd::Zero(3, model.nv())),
+      jacobian_g_(Eigen::Matrix3Xd::Zero(3, model.nv())),
+      projection_rotation_(Eigen::Matrix3Xd::Zero(3, model.nv())) {
+  if (!point_b.allFinite() || !point_g.allFinite())
+    throw std::invalid_argument("task '" + name() + "': the points must be finite");
+}
+
+inline void RelativePositionTask::update(const Model& model, const Data& data,
+                                         Eigen::Ref<Eigen::MatrixXd> jacobian) {
+  Eigen::Vector3d d = framePoint(data, frame_b_, point_b_) - framePoint(data, frame_g_, point_g_);
+  pointJacobian(model, data, frame_b_, point_b_, jacobian_b_);
+  pointJacobian(model, data, frame_g_, point_g_, jacobian_g_);
+  jacobian_b_ -= jacobian_g_;  // eq. 6: J_b - J_g
+  if (projection_frame_ >= 0) {
+    // A moving projection frame adds its rotation: d/dt R_f^T d = R_f^T (J_b - J_g + [d]x J_Rf)
+    // qdot.
+    rotationJacobian(model, data, projection_frame_, projection_rotation_);
+    for (Eigen::Index c = 0; c < jacobian_b_.cols(); ++c)
+      jacobian_b_.col(c) += d.cross(projection_rotation_.col(c));
+    const Eigen::Matrix3d& R_f =
+        data.frame_pose[static_cast<std::size_t>(projection_frame_)].linear();
+    expressInFrame(R_f, jacobian_b_);
+    d = R_f.transpose() * d.eval();
+  }
+  for (int k = 0; k < dim(); ++k) {
+    const int axis = rows_[static_cast<std::size_t>(k)];
+    value_[k] = d[axis];
+    jacobian.row(k) = jacobian_b_.row(axis);
+  }
+}
+
+}  // namespace wbik
