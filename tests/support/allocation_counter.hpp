@@ -2,6 +2,12 @@
 // Counts heap allocations in the test binary that includes this header (exactly one file per
 // binary may include it: it replaces the global operator new/delete).
 
+// GCC 12 takes the replaced operator delete, inlined into std::allocator, for a free() of memory
+// from a mismatched operator new; the pairs below do match.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
 #include <atomic>
 #include <cstdlib>
 #include <new>

@@ -1,0 +1,64 @@
+// After construction, Solver::step and Solver::solve make no heap allocation.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "support/allocation_counter.hpp"
+#include "support/arm_model.hpp"
+#include "wbik/joint_limit_cost.hpp"
+#include "wbik/solver.hpp"
+
+namespace {
+
+class FramePosition : public wbik::VectorTask {
+ public:
+  FramePosition(const wbik::Model& model, const std::string& frame)
+      : VectorTask(frame, 3, 3), frame_(model.frameIndex(frame)) {}
+  void update(const wbik::Model& model, const wbik::Data& data,
+              Eigen::Ref<Eigen::MatrixXd> J) override {
+    value_ = data.frame_pose[static_cast<std::size_t>(frame_)].translation();
+    wbik::pointJacobian(model, data, frame_, Eigen::Vector3d::Zero(), J);
+  }
+
+ private:
+  int frame_;
+};
+
+TEST(SolverAllocation, TheCounterSeesAllocations) {
+  wbik_test::AllocationScope scope;
+  Eigen::VectorXd v = Eigen::VectorXd::Random(100);
+  EXPECT_GT(scope.count(), 0);
+  EXPECT_TRUE(v.allFinite());
+}
+
+TEST(SolverAllocation, StepAndSolveDoNotAllocate) {
+  const wbik::Model model = wbik_test::makeArm(12);
+  wbik::TaskSet tasks;
+  auto& a = tasks.add<FramePosition>(model, "tip");
+  auto& b = tasks.add<FramePosition>(model, "link5");
+  const wbik::JointLimitCost cost(model);
+  wbik::Solver solver(model, tasks, &cost);
+  solver.setHeldOut({"j3"});
+  wbik::Data data(model);
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(model.nv(), 0.1);
+  Eigen::VectorXd held = Eigen::VectorXd::Zero(model.nv());
+  held[3] = 0.2;
+  Eigen::VectorXd qdot(model.nv());
+  Eigen::MatrixXd J = Eigen::MatrixXd::Random(4, model.nv());
+  Eigen::VectorXd xdot = Eigen::VectorXd::Ones(4), g = Eigen::VectorXd::Ones(model.nv());
+  a.setReference(Eigen::Vector3d(0.8, 0.3, 0.2));
+  b.setReference(Eigen::Vector3d(0.6, 0.1, 0.0));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  wbik_test::AllocationScope scope;
+  for (int k = 0; k < 500; ++k) {
+    a.setReference(Eigen::Vector3d(0.8 + 0.1 * u(rng), 0.3, 0.2));
+    b.setActive(k % 7 != 0);  // switching tasks on and off changes the row count
+    ASSERT_TRUE(solver.step(data, q, 1e-3, held).ok());
+    ASSERT_TRUE(solver.step(data, q, 1e-3).ok());
+    ASSERT_TRUE(solver.solve(J, xdot, g, qdot).ok());
+  }
+  EXPECT_EQ(scope.count(), 0);
+}
+
+}  // namespace
