@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <vector>
 
 #include "support/allocation_counter.hpp"
 #include "support/arm_model.hpp"
@@ -26,9 +27,15 @@ class FramePosition : public wbik::VectorTask {
 
 TEST(SolverAllocation, TheCounterSeesAllocations) {
   wbik_test::AllocationScope scope;
-  Eigen::VectorXd v = Eigen::VectorXd::Random(100);
+  std::vector<double>* v = new std::vector<double>(100, 1.0);
   EXPECT_GT(scope.count(), 0);
-  EXPECT_TRUE(v.allFinite());
+  delete v;
+  if (wbik_test::countsMalloc()) {
+    wbik_test::AllocationScope eigen_scope;
+    Eigen::VectorXd w = Eigen::VectorXd::Random(100);  // Eigen calls malloc itself
+    EXPECT_GT(eigen_scope.count(), 0);
+    EXPECT_TRUE(w.allFinite());
+  }
 }
 
 TEST(SolverAllocation, StepAndSolveDoNotAllocate) {

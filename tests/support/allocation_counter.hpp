@@ -1,22 +1,29 @@
 #pragma once
 // Counts heap allocations in the test binary that includes this header (exactly one file per
-// binary may include it: it replaces the global operator new/delete).
-
-// GCC 12 takes the replaced operator delete, inlined into std::allocator, for a free() of memory
-// from a mismatched operator new; the pairs below do match.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
+// binary may include it). It replaces malloc and friends, so that both operator new and Eigen's
+// own allocations (which call malloc directly) are seen. Under AddressSanitizer, which owns
+// malloc, only operator new is counted.
 
 #include <atomic>
+#include <cerrno>
 #include <cstdlib>
 #include <new>
 
 namespace wbik_test {
 
+inline std::atomic<long> allocation_count{0};
+
 inline std::atomic<long>& allocationCount() {
-  static std::atomic<long> count{0};
-  return count;
+  return allocation_count;
+}
+
+/// True when every malloc is counted (false under AddressSanitizer).
+constexpr bool countsMalloc() {
+#if defined(__SANITIZE_ADDRESS__)
+  return false;
+#else
+  return true;
+#endif
 }
 
 /// Allocations made while an instance lives.
@@ -31,22 +38,20 @@ class AllocationScope {
 
 }  // namespace wbik_test
 
+#if defined(__SANITIZE_ADDRESS__)
+
+// GCC 12 takes the replaced operator delete, inlined into std::allocator, for a free() of memory
+// from a mismatched operator new; the pairs below do match.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 void* operator new(std::size_t size) {
-  wbik_test::allocationCount().fetch_add(1);
+  wbik_test::allocation_count.fetch_add(1);
   if (void* p = std::malloc(size ? size : 1)) return p;
   throw std::bad_alloc();
 }
 void* operator new[](std::size_t size) {
   return operator new(size);
-}
-void* operator new(std::size_t size, std::align_val_t align) {
-  wbik_test::allocationCount().fetch_add(1);
-  const std::size_t a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t align) {
-  return operator new(size, align);
 }
 void operator delete(void* p) noexcept {
   std::free(p);
@@ -60,15 +65,43 @@ void operator delete(void* p, std::size_t) noexcept {
 void operator delete[](void* p, std::size_t) noexcept {
   std::free(p);
 }
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
+
+#else
+
+// glibc's own entry points, which the replacements forward to.
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*);
+
+void* malloc(std::size_t size) noexcept {
+  wbik_test::allocation_count.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
 }
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
+void* calloc(std::size_t n, std::size_t size) noexcept {
+  wbik_test::allocation_count.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(n, size);
 }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
+void* realloc(void* p, std::size_t size) noexcept {
+  wbik_test::allocation_count.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, size);
 }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
+void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  wbik_test::allocation_count.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, size);
 }
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  return memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  *out = memalign(alignment, size);
+  return *out ? 0 : ENOMEM;
+}
+void free(void* p) noexcept {
+  __libc_free(p);
+}
+}
+
+#endif
