@@ -70,6 +70,14 @@ if(WBIK_BUILD_BENCHMARKS)
 endif()
 
 # Installation and the exported CMake package: find_package(wbik CONFIG REQUIRED) -> wbik::wbik.
+if(WBIK_SANITIZE)
+  # A sanitized wbik needs the sanitizer runtimes wherever it is linked, and code using its headers
+  # must be compiled the same way: under ASan, Eigen switches to its own aligned allocator, so
+  # memory allocated by instrumented code cannot be freed by uninstrumented code. Users, inside
+  # and outside this build, inherit both flags.
+  target_compile_options(wbik INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(wbik INTERFACE -fsanitize=address,undefined)
+endif()
 install(TARGETS wbik EXPORT wbikTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -34,5 +34,6 @@ add_test(NAME install_and_consume
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_and_consume
     -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -DCONFIG=$<CONFIG>
+    "-DGENERATOR=${CMAKE_GENERATOR}" "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
 set_tests_properties(install_and_consume PROPERTIES LABELS packaging TIMEOUT 600)
