@@ -1,0 +1,85 @@
+#pragma once
+// Joint coordinates as a task: a posture to hold or reach, for some coordinates or all of them.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "wbik/task.hpp"
+
+namespace wbik {
+
+/// x = (q_i1, ..., q_ik) for the chosen coordinates; J is the matching rows of the identity.
+/// The command is a vector of coordinate values; error() is x_cmd - x.
+class JointTask : public VectorTask {
+ public:
+  /// The coordinates by name (Model::dofNames()), in the order given. Unknown names throw
+  /// ModelError with suggestions; an empty list or a repeated name throws std::invalid_argument.
+  JointTask(const Model& model, const std::vector<std::string>& coordinates);
+  /// Every coordinate of the model, in the model's order: a whole-body posture.
+  explicit JointTask(const Model& model) : JointTask(model, model.dofNames()) {}
+
+  void update(const Model& model, const Data& data, Eigen::Ref<Eigen::MatrixXd> jacobian) override;
+
+  /// The coordinate index of each row.
+  const std::vector<int>& coordinates() const { return dofs_; }
+
+ private:
+  static std::string makeName(const std::vector<std::string>& coordinates) {
+    std::string name = "joint(";
+    for (std::size_t i = 0; i < coordinates.size(); ++i)
+      name += (i ? "," : "") + coordinates[i];
+    return name + ")";
+  }
+
+  std::vector<int> dofs_;
+  // The elementary joint whose position is multiplier * q + offset, read back as q.
+  std::vector<int> joints_;
+  std::vector<double> multipliers_, offsets_;
+};
+
+inline JointTask::JointTask(const Model& model, const std::vector<std::string>& coordinates)
+    : VectorTask(makeName(coordinates), static_cast<int>(coordinates.size()),
+                 static_cast<int>(coordinates.size())) {
+  if (coordinates.empty())
+    throw std::invalid_argument("JointTask: give at least one joint coordinate");
+  for (const std::string& c : coordinates) {
+    const int dof = model.dofIndex(c);
+    if (std::find(dofs_.begin(), dofs_.end(), dof) != dofs_.end())
+      throw std::invalid_argument("task '" + name() + "': coordinate '" + c + "' is listed twice");
+    dofs_.push_back(dof);
+  }
+  // Data holds joint positions, not q; the master joint of a coordinate has multiplier 1 and
+  // offset 0, a mimic joint is inverted only when no master exists.
+  const auto& joint_dofs = model.jointDofs();
+  for (int dof : dofs_) {
+    int best = -1;
+    for (int j = 0; j < model.numJoints(); ++j) {
+      const std::size_t u = static_cast<std::size_t>(j);
+      if (joint_dofs[u] != dof || model.mimicMultipliers()[u] == 0.0) continue;
+      if (best < 0 || (model.mimicMultipliers()[u] == 1.0 && model.mimicOffsets()[u] == 0.0))
+        best = j;
+    }
+    if (best < 0)
+      throw std::invalid_argument("task '" + name() + "': coordinate '" +
+                                  model.dofNames()[static_cast<std::size_t>(dof)] +
+                                  "' drives no joint");
+    joints_.push_back(best);
+    multipliers_.push_back(model.mimicMultipliers()[static_cast<std::size_t>(best)]);
+    offsets_.push_back(model.mimicOffsets()[static_cast<std::size_t>(best)]);
+  }
+}
+
+inline void JointTask::update(const Model& /*model*/, const Data& data,
+                              Eigen::Ref<Eigen::MatrixXd> jacobian) {
+  jacobian.setZero();
+  for (int k = 0; k < dim(); ++k) {
+    const std::size_t u = static_cast<std::size_t>(k);
+    value_[k] = (data.joint_position[joints_[u]] - offsets_[u]) / multipliers_[u];
+    jacobian(k, dofs_[u]) = 1.0;
+  }
+}
+
+}  // namespace wbik
