@@ -1,6 +1,11 @@
 #!/usr/bin/env bash
-# Installs wbik's build and test dependencies from Debian's packages.
-# Non-interactive and idempotent: packages already present are left as they are.
+# Installs wbik's build and test dependencies from Debian's packages (Debian 12 "bookworm"):
+# compiler, CMake, Eigen, urdfdom, GoogleTest, Google Benchmark and, as a test reference, KDL.
+# Non-interactive and idempotent: packages already present are left as they are. Runs as root
+# (a fresh machine has no sudo) or through sudo.
+#
+#   bash scripts/install-deps.sh               # everything needed to build and test
+#   bash scripts/install-deps.sh --with-plots  # plus matplotlib for the pouring figures
 set -euo pipefail
 
 packages=(
@@ -9,23 +14,52 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev libkdl-parser-dev
 )
-# Plotting the pouring figures is optional; pass --with-plots to get matplotlib too.
-if [[ "${1:-}" == "--with-plots" ]]; then
-  packages+=(python3-matplotlib python3-numpy)
-fi
+for arg in "$@"; do
+  case "$arg" in
+    --with-plots) packages+=(python3-matplotlib python3-numpy) ;;
+    -h | --help)
+      sed -n '2,8s/^# \{0,1\}//p' "$0"
+      exit 0
+      ;;
+    *)
+      echo "install-deps: unknown argument '$arg' (try --help)" >&2
+      exit 2
+      ;;
+  esac
+done
+
+installed() {
+  local status
+  status=$(dpkg-query -W -f='${Status}' "$1" 2>/dev/null || true)
+  [[ "$status" == "install ok installed" ]]
+}
 
 missing=()
 for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  installed "$p" || missing+=("$p")
 done
 if ((${#missing[@]} == 0)); then
   echo "install-deps: all ${#packages[@]} packages present"
   exit 0
 fi
 
-SUDO=""
-if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+SUDO=()
+if [[ $(id -u) -ne 0 ]]; then
+  if ! command -v sudo >/dev/null 2>&1; then
+    echo "install-deps: missing ${missing[*]}; run this script as root (sudo is not installed)" >&2
+    exit 1
+  fi
+  SUDO=(sudo)
+fi
+# Passed through env because sudo drops the caller's environment.
+apt=("${SUDO[@]}" env DEBIAN_FRONTEND=noninteractive apt-get)
+echo "install-deps: installing ${missing[*]}"
+"${apt[@]}" update -qq
+# Keep existing configuration files and never ask: the script must run without a terminal.
+"${apt[@]}" install -y -qq --no-install-recommends -o Dpkg::Use-Pty=0 \
+  -o Dpkg::Options::=--force-confdef -o Dpkg::Options::=--force-confold "${missing[@]}"
+
+for p in "${missing[@]}"; do
+  installed "$p" || { echo "install-deps: $p did not install" >&2; exit 1; }
+done
 echo "install-deps: installed ${missing[*]}"
