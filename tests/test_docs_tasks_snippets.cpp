@@ -1,0 +1,237 @@
+// The code snippets of docs/tasks.md, compiled and run so that they cannot rot. Each lies between
+// "BEGIN SNIPPET name" and "END SNIPPET name" comments and must equal the block that follows
+// "<!-- snippet: name -->" in the document (the last test checks that).
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "support/test_support.hpp"
+#include "wbik/tasks/center_of_mass_task.hpp"
+#include "wbik/tasks/joint_task.hpp"
+#include "wbik/tasks/orientation_task.hpp"
+#include "wbik/tasks/position_task.hpp"
+#include "wbik/tasks/relative_position_task.hpp"
+#include "wbik/wbik.hpp"
+
+namespace {
+
+const wbik::Model& model() {
+  return wbik_test::asimo();
+}
+
+Eigen::VectorXd someConfiguration() {
+  std::mt19937 rng(107);
+  return wbik_test::randomConfiguration(model(), rng, 0.1);
+}
+
+TEST(DocsTasksSnippets, Position) {
+  const wbik::Model& model = ::model();
+  const Eigen::VectorXd q = someConfiguration();
+  // BEGIN SNIPPET position
+  // The left hand reference point in world coordinates, and in the upper body's coordinates.
+  wbik::PositionTask hand(model, "l_hand_ref");
+  wbik::PositionTask hand_in_body(model, "l_hand_ref", Eigen::Vector3d::Zero(), "upper_body");
+  // A point 0.5 m ahead of the camera, horizontal part only: 2 rows.
+  wbik::PositionTask gaze_point(model, "head_camera", Eigen::Vector3d(0.0, 0.0, 0.5), "",
+                                wbik::Axes{wbik::Axis::X, wbik::Axis::Y});
+
+  hand.setReference(Eigen::Vector3d(0.35, 0.2, 0.9));
+  hand.resetCommand();  // the solver does this each step; intervals may then move the command
+
+  wbik::Data data(model);
+  wbik::forwardKinematics(model, data, q);
+  Eigen::MatrixXd J(hand.dim(), model.nv());
+  hand.update(model, data, J);  // caches hand.value(), writes the 3 x nv Jacobian
+  Eigen::VectorXd e(hand.dim());
+  hand.error(e);  // command - value
+  // END SNIPPET position
+  EXPECT_EQ(gaze_point.dim(), 2);
+  EXPECT_LT((e - (Eigen::Vector3d(0.35, 0.2, 0.9) - hand.value())).norm(), 1e-15);
+  EXPECT_LT(
+      (hand.value() - data.frame_pose[std::size_t(model.frameIndex("l_hand_ref"))].translation())
+          .norm(),
+      1e-15);
+  Eigen::MatrixXd J_body(3, model.nv());
+  hand_in_body.update(model, data, J_body);
+  EXPECT_EQ(J_body.col(model.dofIndex("heel_x")), Eigen::Vector3d::Zero());
+}
+
+TEST(DocsTasksSnippets, RelativePosition) {
+  const wbik::Model& model = ::model();
+  const Eigen::VectorXd q = someConfiguration();
+  // BEGIN SNIPPET relative_position
+  // The pouring task's x_diff = x_b - x_g (eq. 5): the bottle tip 0.2 m above the glass orifice.
+  wbik::RelativePositionTask pour(model, "bottle_tip", "glass_orifice");
+  pour.setReference(Eigen::Vector3d(0.0, 0.0, 0.2));
+  // The same difference seen from the glass hand, and its horizontal part seen by the camera.
+  wbik::RelativePositionTask in_glass_hand(model, "bottle_tip", "glass_orifice", "r_hand");
+  wbik::RelativePositionTask seen(model, "bottle_tip", Eigen::Vector3d::Zero(), "glass_orifice",
+                                  Eigen::Vector3d::Zero(), "head_camera", wbik::Axes::horizontal());
+
+  wbik::Data data(model);
+  wbik::forwardKinematics(model, data, q);
+  Eigen::MatrixXd J(pour.dim(), model.nv());
+  pour.update(model, data, J);  // J = J_b - J_g (eq. 6)
+  // END SNIPPET relative_position
+  EXPECT_EQ(seen.dim(), 2);
+  Eigen::MatrixXd J_hand(3, model.nv());
+  in_glass_hand.update(model, data, J_hand);
+  const Eigen::Matrix3d R = data.frame_pose[std::size_t(model.frameIndex("r_hand"))].linear();
+  EXPECT_LT((R * in_glass_hand.value() - pour.value()).norm(), 1e-14);
+}
+
+TEST(DocsTasksSnippets, Orientation) {
+  const wbik::Model& model = ::model();
+  const Eigen::VectorXd q = someConfiguration();
+  // BEGIN SNIPPET orientation
+  // The right hand's full orientation, relative to the upper body.
+  wbik::OrientationTask hand(model, "r_hand", "upper_body");
+  hand.setReference(Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitY())));
+  hand.resetCommand();
+
+  wbik::Data data(model);
+  wbik::forwardKinematics(model, data, q);
+  Eigen::MatrixXd J(3, model.nv());
+  hand.update(model, data, J);  // relative angular velocity rows, in upper_body coordinates
+  Eigen::VectorXd e(3);
+  hand.error(e);  // rotation vector of R_cmd R^T: exp([e]x) R = R_cmd
+  // END SNIPPET orientation
+  const Eigen::AngleAxisd step(e.norm(), e.normalized());
+  EXPECT_LT((step.toRotationMatrix() * hand.value() - hand.command()).norm(), 1e-12);
+}
+
+TEST(DocsTasksSnippets, Joint) {
+  const wbik::Model& model = ::model();
+  const Eigen::VectorXd q = someConfiguration();
+  // BEGIN SNIPPET joint
+  // Hold the head still, or the whole body in a posture.
+  wbik::JointTask head(model, {"head_pan", "head_tilt"});
+  head.setReference(Eigen::Vector2d(0.0, 0.3));
+  wbik::JointTask posture(model);  // every coordinate, in model.dofNames() order
+  posture.setReference(model.zeroPoints());
+
+  wbik::Data data(model);
+  wbik::forwardKinematics(model, data, q);
+  Eigen::MatrixXd J(head.dim(), model.nv());
+  head.update(model, data, J);  // rows of the identity; value() = (q[head_pan], q[head_tilt])
+  // END SNIPPET joint
+  EXPECT_EQ(posture.dim(), model.nq());
+  EXPECT_NEAR(head.value()[1], q[model.dofIndex("head_tilt")], 1e-15);
+}
+
+TEST(DocsTasksSnippets, CenterOfMass) {
+  const wbik::Model& model = ::model();
+  const Eigen::VectorXd q = someConfiguration();
+  // BEGIN SNIPPET center_of_mass
+  // Keep the centre of mass over a point of the ground plane: its horizontal part, 2 rows.
+  wbik::CenterOfMassTask balance(model, wbik::Axes::horizontal());
+  balance.setReference(Eigen::Vector2d(0.02, 0.0));
+
+  wbik::Data data(model);
+  wbik::forwardKinematics(model, data, q);
+  Eigen::MatrixXd J(balance.dim(), model.nv());
+  balance.update(model, data, J);
+  const Eigen::Vector3d com = balance.centerOfMass();  // all three coordinates, world
+  // END SNIPPET center_of_mass
+  EXPECT_EQ(balance.value(), com.head<2>());
+  EXPECT_GT(balance.totalMass(), 0.0);
+}
+
+TEST(DocsTasksSnippets, TaskSet) {
+  const wbik::Model& model = ::model();
+  const Eigen::VectorXd q = someConfiguration();
+  // BEGIN SNIPPET task_set
+  wbik::TaskSet tasks;
+  auto& pour = tasks.add<wbik::RelativePositionTask>(model, "bottle_tip", "glass_orifice");
+  auto& head = tasks.add<wbik::JointTask>(model, std::vector<std::string>{"head_pan", "head_tilt"});
+  pour.setReference(Eigen::Vector3d(0.0, 0.0, 0.2));
+  head.setReference(Eigen::Vector2d(0.0, 0.3));
+
+  // Sized once for all tasks; each step fills the top activeDim() rows without allocating.
+  Eigen::MatrixXd J(tasks.maxDim(), model.nv());
+  Eigen::VectorXd e(tasks.maxDim());
+  wbik::Data data(model);
+  wbik::forwardKinematics(model, data, q);
+  tasks.resetCommands();
+  const int rows = tasks.update(model, data, J);  // 3 + 2
+  tasks.error(e);
+
+  head.setActive(false);  // at run time: the next update stacks only the 3 rows of `pour`
+  // END SNIPPET task_set
+  EXPECT_EQ(rows, 5);
+  EXPECT_EQ(tasks.update(model, data, J), 3);
+}
+
+// ---- the document and this file must show the same code ----
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The snippets of this file, indentation of the test bodies removed.
+std::map<std::string, std::string> sourceSnippets() {
+  std::map<std::string, std::string> snippets;
+  std::istringstream in(
+      readFile(std::string(WBIK_SOURCE_DIR) + "/tests/test_docs_tasks_snippets.cpp"));
+  std::string line, name, body;
+  const std::string begin = "// BEGIN SNIPPET ", end = "// END SNIPPET ";
+  while (std::getline(in, line)) {
+    const std::size_t first = line.find_first_not_of(' ');
+    const std::string text = first == std::string::npos ? "" : line.substr(first);
+    if (text.rfind(begin, 0) == 0) {
+      name = text.substr(begin.size());
+      body.clear();
+    } else if (text.rfind(end, 0) == 0) {
+      snippets[name] = body;
+      name.clear();
+    } else if (!name.empty()) {
+      body += (line.size() >= 2 ? line.substr(2) : std::string()) + "\n";
+    }
+  }
+  return snippets;
+}
+
+// The ```cpp blocks that follow "<!-- snippet: name -->" in docs/tasks.md.
+std::map<std::string, std::string> documentSnippets() {
+  std::map<std::string, std::string> snippets;
+  std::istringstream in(readFile(std::string(WBIK_SOURCE_DIR) + "/docs/tasks.md"));
+  std::string line, name, body;
+  bool inside = false;
+  const std::string marker = "<!-- snippet: ";
+  while (std::getline(in, line)) {
+    if (line.rfind(marker, 0) == 0) {
+      name = line.substr(marker.size(), line.find(" -->") - marker.size());
+    } else if (!name.empty() && !inside && line == "```cpp") {
+      inside = true;
+      body.clear();
+    } else if (inside && line == "```") {
+      snippets[name] = body;
+      inside = false;
+      name.clear();
+    } else if (inside) {
+      body += line + "\n";
+    }
+  }
+  return snippets;
+}
+
+TEST(DocsTasksSnippets, DocumentShowsExactlyTheCompiledCode) {
+  const auto source = sourceSnippets();
+  const auto document = documentSnippets();
+  ASSERT_EQ(source.size(), 6u);
+  for (const auto& [name, code] : source) {
+    const auto it = document.find(name);
+    ASSERT_NE(it, document.end()) << "docs/tasks.md lacks snippet '" << name << "'";
+    EXPECT_EQ(it->second, code) << "snippet '" << name << "' differs";
+  }
+  EXPECT_EQ(document.size(), source.size());
+}
+
+}  // namespace
