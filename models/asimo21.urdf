@@ -166,22 +166,25 @@
        to the side (0.40 m shoulder width). At zero the arm hangs straight down. -->
   <link name="l_shoulder_pitch_link"/>
   <link name="l_shoulder_roll_link"/>
-  <!-- Asymmetric like a human shoulder: forward/up to 150 deg (negative), backward 50 deg. -->
+  <!-- Asymmetric like a human shoulder: flexion forward and up to 180 deg (negative, the arm
+       straight overhead), extension backward 50 deg. The full flexion is needed: holding the bottle
+       upside down 0.2 m above an upright glass asks for the left hand about 0.5 m above the right
+       one, which with 0.22 m upper arms and a wrist that only rotates leaves little margin. -->
   <joint name="l_shoulder_pitch" type="revolute">
     <parent link="upper_body"/>
     <child link="l_shoulder_pitch_link"/>
     <origin xyz="0 0.20 0.36" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.6" upper="0.9" velocity="3.0" effort="40"/>
+    <limit lower="-3.14159265" upper="0.9" velocity="3.0" effort="40"/>
   </joint>
-  <!-- Asymmetric: abduction (positive for the left arm) to 100 deg, adduction only 20 deg before the
-       arm meets the trunk. -->
+  <!-- Asymmetric like a human shoulder: abduction (positive for the left arm) to 180 deg, adduction
+       only 20 deg before the arm meets the trunk. -->
   <joint name="l_shoulder_roll" type="revolute">
     <parent link="l_shoulder_pitch_link"/>
     <child link="l_shoulder_roll_link"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.35" upper="1.75" velocity="3.0" effort="40"/>
+    <limit lower="-0.35" upper="3.14159265" velocity="3.0" effort="40"/>
   </joint>
   <!-- About the upper arm's long axis: a human-like +-1.6 rad (about +-90 deg inward and outward
        rotation, roughly symmetric in humans with the arm at the side). -->
@@ -265,7 +268,7 @@
     <child link="r_shoulder_pitch_link"/>
     <origin xyz="0 -0.20 0.36" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.6" upper="0.9" velocity="3.0" effort="40"/>
+    <limit lower="-3.14159265" upper="0.9" velocity="3.0" effort="40"/>
   </joint>
   <!-- Mirrored: abduction of the right arm is a negative roll. -->
   <joint name="r_shoulder_roll" type="revolute">
@@ -273,7 +276,7 @@
     <child link="r_shoulder_roll_link"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-1.75" upper="0.35" velocity="3.0" effort="40"/>
+    <limit lower="-3.14159265" upper="0.35" velocity="3.0" effort="40"/>
   </joint>
   <joint name="r_shoulder_yaw" type="revolute">
     <parent link="r_shoulder_roll_link"/>
