@@ -33,17 +33,15 @@ class LowPassTrajectory {
  public:
   static constexpr int order = Order;
 
-  /// `time_constant` T > 0 of every stage; `max_speed` V > 0 (may be +infinity: no limit);
+  /// `time_constant` T > 0 (finite) of every stage; `max_speed` V > 0 (may be +infinity: no limit);
   /// the trajectory starts at rest at `initial`. Throws std::invalid_argument otherwise.
   LowPassTrajectory(double time_constant, double max_speed, double initial = 0.0)
       : time_constant_(time_constant), max_speed_(max_speed) {
     if (!(time_constant > 0.0) || !std::isfinite(time_constant))
-      throw std::invalid_argument(
-          "LowPassTrajectory: the time constant must be positive and "
-          "finite, got " +
-          std::to_string(time_constant));
+      throw std::invalid_argument("LowPassTrajectory: time constant not finite and > 0: " +
+                                  std::to_string(time_constant));
     if (!(max_speed > 0.0))
-      throw std::invalid_argument("LowPassTrajectory: the speed limit must be positive, got " +
+      throw std::invalid_argument("LowPassTrajectory: speed limit not > 0: " +
                                   std::to_string(max_speed));
     reset(initial);
   }
