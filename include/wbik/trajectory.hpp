@@ -38,10 +38,10 @@ class LowPassTrajectory {
   LowPassTrajectory(double time_constant, double max_speed, double initial = 0.0)
       : time_constant_(time_constant), max_speed_(max_speed) {
     if (!(time_constant > 0.0) || !std::isfinite(time_constant))
-      throw std::invalid_argument("LowPassTrajectory: time constant not finite and > 0: " +
+      throw std::invalid_argument("LowPassTrajectory: time constant must be finite and > 0: " +
                                   std::to_string(time_constant));
     if (!(max_speed > 0.0))
-      throw std::invalid_argument("LowPassTrajectory: speed limit not > 0: " +
+      throw std::invalid_argument("LowPassTrajectory: speed limit must be > 0: " +
                                   std::to_string(max_speed));
     reset(initial);
   }
