@@ -227,7 +227,9 @@ TEST(TaskSet, UpdateAndErrorDoNotAllocate) {
     wbik_test::AllocationScope scope;
     Eigen::VectorXd v(100);
     v.setZero();
-    if (wbik_test::countsMalloc()) EXPECT_EQ(scope.count(), 1);
+    if (wbik_test::countsMalloc()) {
+      EXPECT_EQ(scope.count(), 1);
+    }
   }
   expectNoAllocation(wbik_test::smallTree(), {"l_tip", "r_tip", "torso"});
 }
