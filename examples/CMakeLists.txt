@@ -1,1 +1,5 @@
+# Example programs. Each links the library and finds the bundled models through WBIK_MODELS_DIR.
 
+add_executable(fk_demo fk_demo.cpp)
+target_link_libraries(fk_demo PRIVATE wbik::wbik wbik_build_flags)
+target_compile_definitions(fk_demo PRIVATE WBIK_MODELS_DIR="${WBIK_MODELS_DIR}")
