@@ -16,6 +16,20 @@
 #include <string>
 #include <vector>
 
+#if defined(__SANITIZE_ADDRESS__)
+#define WBIK_TEST_LSAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define WBIK_TEST_LSAN 1
+#endif
+#endif
+#ifndef WBIK_TEST_LSAN
+#define WBIK_TEST_LSAN 0
+#endif
+#if WBIK_TEST_LSAN
+#include <sanitizer/lsan_interface.h>
+#endif
+
 #include "support/test_support.hpp"
 #include "wbik/errors.hpp"
 #include "wbik/kinematics.hpp"
@@ -23,6 +37,22 @@
 #include "wbik/urdf.hpp"
 
 namespace {
+
+// Allocations made while one lives are not reported as leaks by LeakSanitizer.
+struct LeakCheckPause {
+  LeakCheckPause() {
+#if WBIK_TEST_LSAN
+    __lsan_disable();
+#endif
+  }
+  ~LeakCheckPause() {
+#if WBIK_TEST_LSAN
+    __lsan_enable();
+#endif
+  }
+  LeakCheckPause(const LeakCheckPause&) = delete;
+  LeakCheckPause& operator=(const LeakCheckPause&) = delete;
+};
 
 constexpr double kPi = 3.14159265358979323846;
 const double kInf = std::numeric_limits<double>::infinity();
@@ -823,9 +853,13 @@ TEST(UrdfErrors, ZeroPointOutsideTheLimits) {
 
 TEST(UrdfErrors, TwoRootsOrALoop) {
   EXPECT_CONTAINS(loadError(robot(link("a") + link("b"))), "Two root links found");
-  EXPECT_CONTAINS(loadError(robot(link("a") + link("b") + joint("j", "fixed", "a", "b") +
-                                  joint("k", "fixed", "b", "a"))),
-                  "No root link found");
+  {
+    // urdfdom leaks the links of a cyclic file: they own each other through shared pointers.
+    const LeakCheckPause pause;
+    EXPECT_CONTAINS(loadError(robot(link("a") + link("b") + joint("j", "fixed", "a", "b") +
+                                    joint("k", "fixed", "b", "a"))),
+                    "No root link found");
+  }
   wbik::ModelSpec spec;
   spec.links = {wbik::LinkSpec{"a"}, wbik::LinkSpec{"b"}, wbik::LinkSpec{"c"}};
   wbik::JointSpec j;
