@@ -216,7 +216,8 @@ ModelSpec parse(const std::string& xml, const std::string& source, const UrdfOpt
 ModelSpec parseUrdfFile(const std::string& path, const UrdfOptions& options) {
   std::error_code error;
   if (!std::filesystem::exists(path, error))
-    throw ModelError("cannot open URDF file '" + path + "': no such file");
+    throw ModelError("cannot open URDF file '" + path +
+                     "': " + (error ? error.message() : std::string("no such file")));
   if (std::filesystem::is_directory(path, error))
     throw ModelError("cannot open URDF file '" + path + "': it is a directory");
   std::ifstream file(path, std::ios::binary);
