@@ -3,3 +3,7 @@
 add_executable(fk_demo fk_demo.cpp)
 target_link_libraries(fk_demo PRIVATE wbik::wbik wbik_build_flags)
 target_compile_definitions(fk_demo PRIVATE WBIK_MODELS_DIR="${WBIK_MODELS_DIR}")
+
+add_executable(pouring pouring.cpp)
+target_link_libraries(pouring PRIVATE wbik::wbik wbik_build_flags)
+target_compile_definitions(pouring PRIVATE WBIK_MODELS_DIR="${WBIK_MODELS_DIR}")

@@ -186,14 +186,16 @@
     <axis xyz="1 0 0"/>
     <limit lower="-0.35" upper="3.14159265" velocity="3.0" effort="40"/>
   </joint>
-  <!-- About the upper arm's long axis: a human-like +-1.6 rad (about +-90 deg inward and outward
-       rotation, roughly symmetric in humans with the arm at the side). -->
+  <!-- About the upper arm's long axis: +-2.0 rad (115 deg). A human shoulder turns about +-90 deg
+       before soft tissue stops it; a motor-driven rotation joint is not limited that way, and
+       with +-1.6 rad the upside-down bottle of the pouring task cannot be reached without riding
+       this limit (docs/pouring.md, sensitivity table). -->
   <joint name="l_shoulder_yaw" type="revolute">
     <parent link="l_shoulder_roll_link"/>
     <child link="l_upper_arm"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" velocity="3.0" effort="30"/>
+    <limit lower="-2.0" upper="2.0" velocity="3.0" effort="30"/>
   </joint>
   <link name="l_upper_arm">
     <inertial>
@@ -283,7 +285,7 @@
     <child link="r_upper_arm"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" velocity="3.0" effort="30"/>
+    <limit lower="-2.0" upper="2.0" velocity="3.0" effort="30"/>
   </joint>
   <link name="r_upper_arm">
     <inertial>
