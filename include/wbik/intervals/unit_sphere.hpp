@@ -1,0 +1,55 @@
+#pragma once
+// Exact motions of unit axes on the unit sphere, used by the cone interval (eq. 11-13): finite
+// rotations instead of the paper's first-order updates, so axes stay unit and angles stay exact.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cmath>
+
+namespace wbik {
+namespace unit_sphere {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Angle in [0, pi] between two unit vectors; atan2 keeps it accurate near 0 and pi.
+inline double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+/// Rotation of `v` about the unit `axis` by `angle` (Rodrigues' formula).
+inline Eigen::Vector3d rotateAbout(const Eigen::Vector3d& axis, double angle,
+                                   const Eigen::Vector3d& v) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return c * v + s * axis.cross(v) + ((1.0 - c) * axis.dot(v)) * axis;
+}
+
+/// A unit vector perpendicular to the unit `u`, built from the axis least aligned with it.
+inline Eigen::Vector3d anyPerpendicular(const Eigen::Vector3d& u) {
+  Eigen::Index least;
+  u.cwiseAbs().minCoeff(&least);
+  return u.cross(Eigen::Vector3d::Unit(least)).normalized();
+}
+
+/// The unit `a` moved along the great circle in the direction of the tangent `step` (step . a = 0)
+/// by the angle |step|: the exact counterpart of a + step.
+inline Eigen::Vector3d greatCircleStep(const Eigen::Vector3d& a, const Eigen::Vector3d& step) {
+  const double angle = step.norm();
+  if (angle == 0.0) return a;
+  return (std::cos(angle) * a + (std::sin(angle) / angle) * step).normalized();
+}
+
+/// `v` turned by the smallest rotation that takes the unit `from` to the unit `to`: about
+/// from x to by their angle, or by pi about some perpendicular axis when they are opposite.
+inline Eigen::Vector3d rotateMinimally(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                                       const Eigen::Vector3d& v) {
+  const Eigen::Vector3d axis = from.cross(to);
+  const double sine = axis.norm(), cosine = from.dot(to);
+  // Below this the axis' direction is rounding noise: parallel (identity) or opposite.
+  if (sine < 1e-200) return cosine > 0.0 ? v : rotateAbout(anyPerpendicular(from), kPi, v);
+  // The axis is perpendicular to `from` up to rounding; re-projecting keeps from -> to exact.
+  const Eigen::Vector3d unit_axis = (axis - axis.dot(from) * from).normalized();
+  return rotateAbout(unit_axis, std::atan2(sine, cosine), v);
+}
+
+}  // namespace unit_sphere
+}  // namespace wbik

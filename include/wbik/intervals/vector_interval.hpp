@@ -1,0 +1,92 @@
+#pragma once
+// The displacement loop of eq. 10 for tasks with a vector command (VectorTask): the interval owns
+// x_disp, relative to the reference, so a moving reference drags the interval along. Each step
+// x_disp += -alpha * dH/dx^T, then x_disp is clipped to the interval's shape (a derived class)
+// and the task's command is set to x_ref + x_disp.
+
+#include <Eigen/Core>
+#include <stdexcept>
+#include <string>
+
+#include "wbik/intervals/displacement_interval.hpp"
+#include "wbik/task.hpp"
+
+namespace wbik {
+
+class VectorInterval : public DisplacementInterval {
+ public:
+  /// Throws std::invalid_argument unless `task` is a VectorTask whose command has as many
+  /// entries as the interval has axes. Starts with a zero displacement.
+  void bind(Task& task) override {
+    auto* vector_task = dynamic_cast<VectorTask*>(&task);
+    if (vector_task == nullptr)
+      throw std::invalid_argument(std::string(kind()) + " needs a task with a vector command; '" +
+                                  task.name() +
+                                  "' is an axis task (use ConeInterval for axis tasks)");
+    if (shapeSize() != vector_task->commandSize())
+      throw std::invalid_argument(std::string(kind()) + " has " + std::to_string(shapeSize()) +
+                                  " axes but task '" + task.name() + "' commands " +
+                                  std::to_string(vector_task->commandSize()) + " values");
+    task_ = vector_task;
+    displacement_ = Eigen::VectorXd::Zero(shapeSize());
+    step_ = Eigen::VectorXd::Zero(shapeSize());
+    command_ = Eigen::VectorXd::Zero(shapeSize());
+  }
+
+  /// One step of eq. 10 on the first commandSize() entries of `task_gradient`. A non-finite
+  /// gradient moves nothing. Does nothing before bind(). No allocation, no throw.
+  void apply(const Eigen::Ref<const Eigen::VectorXd>& task_gradient) override {
+    if (task_ == nullptr) return;
+    step_ = -stepWidth() * task_gradient.head(step_.size());  // eq. 10
+    if (!step_.allFinite()) step_.setZero();
+    if (slowDownBand() > 0.0) slowDown(displacement_, step_);
+    const double length = step_.norm();
+    if (length > maxStep()) step_ *= maxStep() / length;
+    displacement_ += step_;
+    clip(displacement_);
+    writeCommand();
+  }
+
+  /// Zero displacement; the task's command is its reference again.
+  void reset() override {
+    if (task_ == nullptr) return;
+    displacement_.setZero();
+    writeCommand();
+  }
+
+  /// x_disp = x_cmd - x_ref after the last apply(), in the task's coordinates (empty before bind).
+  const Eigen::VectorXd& displacement() const { return displacement_; }
+
+ protected:
+  VectorInterval(const char* kind, double step_width) : DisplacementInterval(kind, step_width) {}
+
+  /// Number of axes of the interval's shape; a bound task must command that many values.
+  virtual int shapeSize() const = 0;
+  /// Shrinks the parts of `step` that move `displacement` toward the boundary inside the
+  /// slow-down band (only called when the band is on). Must keep each entry's sign.
+  virtual void slowDown(const Eigen::VectorXd& displacement,
+                        Eigen::Ref<Eigen::VectorXd> step) const = 0;
+  /// Moves `displacement` into the interval; leaves it unchanged when already inside.
+  virtual void clip(Eigen::Ref<Eigen::VectorXd> displacement) const = 0;
+
+  bool isBound() const { return task_ != nullptr; }
+  /// For setters that change the shape: the displacement is inside the new shape at once.
+  void clipDisplacement() {
+    if (task_ != nullptr) clip(displacement_);
+  }
+
+ private:
+  void writeCommand() {
+    const Eigen::VectorXd& reference = task_->reference();
+    // A zero entry copies the reference, so a zero-size interval reproduces it bit for bit
+    // (x + 0.0 would turn a reference of -0.0 into +0.0).
+    for (Eigen::Index i = 0; i < command_.size(); ++i)
+      command_[i] = displacement_[i] == 0.0 ? reference[i] : reference[i] + displacement_[i];
+    task_->setCommand(command_);
+  }
+
+  VectorTask* task_ = nullptr;
+  Eigen::VectorXd displacement_, step_, command_;
+};
+
+}  // namespace wbik
