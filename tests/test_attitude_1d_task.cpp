@@ -6,7 +6,9 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -430,7 +432,7 @@ struct TrackingResult {
   double max_error = 0.0;           // |phi - phi_ref| after each step, rad
   double max_acceleration = 0.0;    // max |qddot|, rad/s^2
   double max_acceleration_phi = 0;  // the angle phi where it occurred, rad
-  double max_tilt_axis_step = 0.0;  // largest change of the tilt axis in one step, rad
+  double max_tilt_axis_rate = 0.0;  // fastest turn of the tilt axis, rad/s
   double max_pole_weight_seen = 0;  // to be sure the zones were crossed
   bool finite = true;
 };
@@ -453,7 +455,8 @@ TrackingResult trackPouring(const wbik::Model& model, const std::string& frame, 
     task.setReference(scalar(pouringReference((k + 1) * dt, ramp)));
     const Evaluation ev = evaluate(task, model, q);
     if (k > 0)
-      r.max_tilt_axis_step = std::max(r.max_tilt_axis_step, angleBetween(h_prev, task.tiltAxis()));
+      r.max_tilt_axis_rate =
+          std::max(r.max_tilt_axis_rate, angleBetween(h_prev, task.tiltAxis()) / dt);
     h_prev = task.tiltAxis();
     r.max_pole_weight_seen = std::max(r.max_pole_weight_seen, task.poleWeight());
     const Eigen::VectorXd z = -0.5 * (q - middle);
@@ -477,9 +480,9 @@ TrackingResult trackPouring(const wbik::Model& model, const std::string& frame, 
 void print(const char* what, double dt, const TrackingResult& r) {
   std::printf(
       "%s, dt %.3f s: max |phi error| %.4f deg, max |qddot| %.3f rad/s^2 (at phi %.1f "
-      "deg), largest tilt-axis step %.4f deg\n",
+      "deg), tilt axis turning at up to %.1f deg/s\n",
       what, dt, r.max_error / kDeg, r.max_acceleration, r.max_acceleration_phi / kDeg,
-      r.max_tilt_axis_step / kDeg);
+      r.max_tilt_axis_rate / kDeg);
 }
 
 /// Upright bottle (pitch and wrist cancel) away from the middle of the ranges, so that the
@@ -497,7 +500,7 @@ TEST(Attitude1DTask, TracksZeroToOneEightyAndBackSmoothlyOnAWristArm) {
     EXPECT_EQ(r.max_pole_weight_seen, 1.0);
     EXPECT_LT(r.max_error, 0.5 * kDeg);
     EXPECT_LT(r.max_acceleration, 20.0);
-    EXPECT_LT(r.max_tilt_axis_step, 1.0 * kDeg);
+    EXPECT_LT(r.max_tilt_axis_rate, 2.0 * kPi) << "one turn per second";
     print("wrist arm", dt, r);
   }
 }
@@ -523,7 +526,7 @@ TEST(Attitude1DTask, TracksZeroToOneEightyAndBackSmoothlyOnTheAsimoLeftArm) {
     EXPECT_EQ(r.max_pole_weight_seen, 1.0);
     EXPECT_LT(r.max_error, 0.5 * kDeg);
     EXPECT_LT(r.max_acceleration, 20.0);
-    EXPECT_LT(r.max_tilt_axis_step, 1.0 * kDeg);
+    EXPECT_LT(r.max_tilt_axis_rate, 2.0 * kPi) << "one turn per second";
     print("ASIMO left arm", dt, r);
   }
 }
@@ -542,7 +545,7 @@ TEST(Attitude1DTask, WithoutPoleZonesTheSameTrackingJumps) {
   tiny.outer_zone = 2e-5;
   const TrackingResult r = trackPouring(model, "bottle_tip", q, arm, 0.002, 3.0, tiny);
   print("ASIMO left arm without pole zones", 0.002, r);
-  EXPECT_GT(r.max_tilt_axis_step, 5.0 * kDeg);
+  EXPECT_GT(r.max_tilt_axis_rate, 20.0 * kPi);
   EXPECT_GT(r.max_acceleration, 100.0);
 }
 
@@ -741,6 +744,51 @@ TEST(Attitude1DTask, DocumentationSnippetCompilesAndDoesWhatItSays) {
   EXPECT_EQ(softness[1], 0.0);
   // Tilting about -z of the forearm (world +x here) turns the bottle towards -y: the right hand.
   EXPECT_LT((inclination.heldAxis() - Eigen::Vector3d::UnitX()).norm(), 1e-12);
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// The lines between "// snippet begin: <name>" and "// snippet end" of `source`, with their
+/// common indentation removed: the form the documentation shows.
+std::string snippet(const std::string& source, const std::string& name) {
+  const std::string begin = "// snippet begin: " + name + "\n";
+  const std::size_t start = source.find(begin);
+  if (start == std::string::npos) return "";
+  const std::size_t first = start + begin.size();
+  const std::size_t end = source.rfind('\n', source.find("// snippet end", first)) + 1;
+  std::istringstream lines(source.substr(first, end - first));
+  std::vector<std::string> kept;
+  std::size_t indent = std::string::npos;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find_first_not_of(' ') != std::string::npos)
+      indent = std::min(indent, line.find_first_not_of(' '));
+    kept.push_back(line);
+  }
+  std::string out;
+  for (const std::string& line : kept)
+    out += (line.size() > indent ? line.substr(indent) : "") + "\n";
+  return out;
+}
+
+TEST(AttitudeTasks, DocumentationShowsTheCompiledSnippetsVerbatim) {
+  const std::string root = WBIK_SOURCE_DIR;
+  const std::string doc = readFile(root + "/docs/attitude-tasks.md");
+  ASSERT_FALSE(doc.empty());
+  for (const auto& [file, name] :
+       {std::pair<std::string, std::string>{"tests/test_attitude_1d_task.cpp", "attitude-1d"},
+        {"tests/test_attitude_2d_task.cpp", "attitude-2d"}}) {
+    const std::string code = snippet(readFile(root + "/" + file), name);
+    ASSERT_GT(code.size(), 100u) << name;
+    EXPECT_NE(doc.find("```cpp\n" + code + "```"), std::string::npos)
+        << "docs/attitude-tasks.md must show the snippet '" << name << "' of " << file
+        << " exactly:\n"
+        << code;
+  }
 }
 
 }  // namespace

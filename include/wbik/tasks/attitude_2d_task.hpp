@@ -24,9 +24,11 @@ enum class AxisAlignment {
 };
 
 struct Attitude2DOptions {
-  /// Within this angle (rad) of phi = 0 or phi = pi the cross product a_g x a_cmd no longer
-  /// defines the frame's y axis and the singular rules take over. Must be in [0, 0.1].
-  double singular_angle = 1e-6;
+  /// Within this angle (rad) of phi = 0 or phi = pi the cross product a_g x a_cmd is not used
+  /// for the frame's y axis and the singular rules take over; near 0 the error is zero. Its
+  /// direction stays accurate to about 1e-16 / phi, so a tiny default loses nothing and leaves
+  /// no noticeable dead zone. Must be in [0, 0.1].
+  double singular_angle = 1e-9;
   /// The rotation axis used at phi ~ pi (any axis orthogonal to a_g turns it onto a_cmd). The
   /// paper takes the forearm's long axis for a hand and the pan axis for the head. It is
   /// projected onto the plane orthogonal to a_g. Unset, or when it is (nearly) parallel to a_g:
@@ -101,7 +103,7 @@ inline void Attitude2DTask::update(const Model& model, const Data& data,
   const Eigen::Vector3d cross = a.cross(command_);
   angle_ = std::atan2(cross.norm(), a.dot(command_));
   Eigen::Vector3d y;
-  if (!isAligned(angle_) && !isOpposite(angle_)) {
+  if (angle_ > options_.singular_angle && angle_ < kPi - options_.singular_angle) {
     alignment_ = AxisAlignment::Regular;
     y = cross.normalized();
   } else if (isAligned(angle_)) {
