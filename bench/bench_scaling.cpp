@@ -1,0 +1,93 @@
+// BM_Step6D/<robot>: one closed-loop solver step of a 6-D task, the world positions of both
+// hands, with the joint-limit cost in the null space, on robots of growing size: how the cost
+// of a step grows with the number of coordinates nv and of elementary joints.
+
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Core>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bench_support.hpp"
+#include "wbik/data.hpp"
+#include "wbik/joint_limit_cost.hpp"
+#include "wbik/kinematics.hpp"
+#include "wbik/solver.hpp"
+#include "wbik/task_set.hpp"
+#include "wbik/tasks/position_task.hpp"
+
+namespace wbik_bench {
+namespace {
+
+constexpr unsigned kSeed = 20240502;
+
+struct Robot {
+  const char* name;  // the case name's suffix
+  std::string path;
+  const char* left_hand;
+  const char* right_hand;
+};
+
+/// The robots and the frames their 6-D task moves; the shared ones only when the corpus is there.
+std::vector<Robot> robots() {
+  return {{"asimo21", modelPath("asimo21.urdf"), "l_hand_ref", "r_hand_ref"},
+          {"pr2", sharedUrdfPath("pr2.urdf"), "l_gripper_tool_frame", "r_gripper_tool_frame"},
+          {"talos_full_v2", sharedUrdfPath("talos_full_v2.urdf"), "gripper_left_base_link",
+           "gripper_right_base_link"},
+          {"romeo", sharedUrdfPath("romeo.urdf"), "l_gripper", "r_gripper"}};
+}
+
+/// Everything one step needs, built once: the model, a solver on two position tasks whose
+/// references are the hands' positions at the middle of the joint ranges.
+struct HandsStep {
+  wbik::Model model;
+  wbik::Data data{model};
+  wbik::JointLimitCost cost{model};
+  wbik::TaskSet tasks;
+  std::unique_ptr<wbik::Solver> solver;
+  Pool<Eigen::VectorXd> pool = configurationPool(model, kSeed);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.nq());
+
+  explicit HandsStep(const Robot& robot) : model(wbik::loadUrdfFile(robot.path)) {
+    auto& left = tasks.add<wbik::PositionTask>(model, robot.left_hand);
+    auto& right = tasks.add<wbik::PositionTask>(model, robot.right_hand);
+    wbik::forwardKinematics(model, data, model.zeroPoints());
+    left.setReference(wbik::framePoint(data, left.frame(), Eigen::Vector3d::Zero()));
+    right.setReference(wbik::framePoint(data, right.frame(), Eigen::Vector3d::Zero()));
+    solver = std::make_unique<wbik::Solver>(model, tasks, &cost);
+    q = pool[0];
+    if (!solver->step(data, q, 1e-3).ok()) fail(std::string("the 6-D step fails on ") + robot.name);
+  }
+};
+
+void step6D(benchmark::State& state, HandsStep& step) {
+  for (auto _ : state) {
+    step.q = step.pool.next();
+    benchmark::DoNotOptimize(step.solver->step(step.data, step.q, 1e-3));
+    benchmark::DoNotOptimize(step.q.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["nv"] = step.model.nv();
+  state.counters["joints"] = step.model.numJoints();
+}
+
+}  // namespace
+
+void registerScalingBenchmarks() {
+  static std::vector<std::unique_ptr<HandsStep>> steps;
+  for (const Robot& robot : robots()) {
+    if (!std::filesystem::exists(robot.path)) {
+      std::fprintf(stderr, "wbik_bench: %s not found, BM_Step6D/%s skipped\n", robot.path.c_str(),
+                   robot.name);
+      continue;
+    }
+    steps.push_back(std::make_unique<HandsStep>(robot));
+    benchmark::RegisterBenchmark((std::string("BM_Step6D/") + robot.name).c_str(), step6D,
+                                 std::ref(*steps.back()));
+  }
+}
+
+}  // namespace wbik_bench
