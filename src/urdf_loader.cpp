@@ -9,6 +9,7 @@
 #include <fstream>
 #include <mutex>
 #include <sstream>
+#include <thread>
 
 #include "wbik/errors.hpp"
 #include "wbik/model_builder.hpp"
@@ -34,20 +35,29 @@ class UrdfdomConsole : public console_bridge::OutputHandler {
       fallback_.log(text, level, filename, line);
       return;
     }
+    // urdfdom runs in the parsing thread; other threads' messages are not about this file.
+    if (std::this_thread::get_id() != parsing_thread_) {
+      if (application_handler_) application_handler_->log(text, level, filename, line);
+      return;
+    }
     if (level < console_bridge::CONSOLE_BRIDGE_LOG_WARN) return;
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) had_error_ = true;
     messages_ += (messages_.empty() ? "" : "; ") + text;
   }
 
-  void startCapture() {
+  void startCapture(console_bridge::OutputHandler* application_handler) {
     std::lock_guard<std::mutex> lock(mutex_);
     capturing_ = true;
+    parsing_thread_ = std::this_thread::get_id();
+    // The application may have switched back to this handler (console_bridge's previous slot).
+    application_handler_ = application_handler == this ? &fallback_ : application_handler;
     had_error_ = false;
     messages_.clear();
   }
   void stopCapture() {
     std::lock_guard<std::mutex> lock(mutex_);
     capturing_ = false;
+    application_handler_ = nullptr;
   }
   std::string messages() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -62,6 +72,8 @@ class UrdfdomConsole : public console_bridge::OutputHandler {
   UrdfdomConsole() = default;
   std::mutex mutex_;  // console_bridge may call log() from any thread
   console_bridge::OutputHandlerSTD fallback_;
+  console_bridge::OutputHandler* application_handler_ = nullptr;
+  std::thread::id parsing_thread_;
   bool capturing_ = false;
   bool had_error_ = false;
   std::string messages_;
@@ -74,7 +86,7 @@ class CapturedConsole {
   CapturedConsole()
       : saved_handler_(console_bridge::getOutputHandler()),
         saved_level_(console_bridge::getLogLevel()) {
-    UrdfdomConsole::instance().startCapture();
+    UrdfdomConsole::instance().startCapture(saved_handler_);
     console_bridge::useOutputHandler(&UrdfdomConsole::instance());
     // Debug chatter is not needed; warnings and errors must arrive even if the application
     // silenced console_bridge.

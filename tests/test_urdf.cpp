@@ -6,6 +6,7 @@
 #include <console_bridge/console.h>
 
 #include <Eigen/Eigenvalues>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include <map>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -655,6 +657,45 @@ TEST(UrdfErrors, TheApplicationsConsoleHandlerAndLevelAreRestored) {
 
   console_bridge::useOutputHandler(original);
   console_bridge::setLogLevel(original_level);
+}
+
+// Messages other threads log during a parse are not urdfdom's: they must neither fail the load nor
+// be lost.
+TEST(UrdfErrors, OtherThreadsMessagesDuringAParseGoToTheApplication) {
+  console_bridge::OutputHandler* const original = console_bridge::getOutputHandler();
+  // Called under console_bridge's lock, so no lock of its own is needed.
+  struct CountingHandler : console_bridge::OutputHandler {
+    void log(const std::string& text, console_bridge::LogLevel, const char*, int) override {
+      ++(text == "elsewhere" ? expected : unexpected);
+    }
+    std::atomic<long> expected{0}, unexpected{0};
+  } handler;
+  console_bridge::useOutputHandler(&handler);
+
+  std::string body = link("l0");
+  for (int i = 0; i < 1000; ++i)
+    body += link("l" + std::to_string(i + 1)) + joint("j" + std::to_string(i), "revolute",
+                                                      "l" + std::to_string(i),
+                                                      "l" + std::to_string(i + 1), kLimit);
+  const std::string xml = robot(body);
+  std::atomic<bool> done{false};
+  std::thread chatter([&] {
+    while (!done)
+      CONSOLE_BRIDGE_logError("elsewhere");
+  });
+  int loaded = 0;
+  for (int trial = 0; trial < 3; ++trial) {
+    EXPECT_NO_THROW(loaded += wbik::loadUrdfString(xml).nq() > 0);
+    // A failing parse still reports only its own problem.
+    const std::string message = loadError(oneJoint("revolute", ""));
+    EXPECT_EQ(message.find("elsewhere"), std::string::npos) << message;
+  }
+  done = true;
+  chatter.join();
+  EXPECT_EQ(loaded, 3);
+  EXPECT_GT(handler.expected.load(), 0);
+  EXPECT_EQ(handler.unexpected.load(), 0);
+  console_bridge::useOutputHandler(original);
 }
 
 TEST(UrdfErrors, LowerAboveUpper) {
