@@ -186,8 +186,10 @@ inline void Attitude1DTask::update(const Model& model, const Data& data,
   value_[0] = phi;
   weight_ = poleWeightAt(std::min(phi, kPi - phi));
   const double w = weight_;
-  // The regular tilt axis is used where w < 1, i.e. at least inner_zone away from the poles.
-  const Eigen::Vector3d tilt = w < 1.0 ? Eigen::Vector3d(e_cross_a / sine) : e_cross_a;
+  // The regular tilt axis h_reg = e x a / |e x a| is needed only where w < 1: at least
+  // inner_zone away from the poles, so |e x a| >= sin(inner_zone) there.
+  Eigen::Vector3d tilt = Eigen::Vector3d::Zero();
+  if (w < 1.0) tilt = e_cross_a / sine;
 
   // The held axis follows the regular one away from the poles and stays put near them. It is
   // re-seeded from the motion when it is missing or contradicts it (it lies on the other side).
