@@ -311,7 +311,7 @@ class Solver {
         if (!(n > 0.0) || !std::isfinite(n)) break;
         v /= n;
       }
-      work_m_.head(m).noalias() = A.template selfadjointView<Eigen::Lower>() * v;
+      work_m_.head(m).noalias() = A.lazyProduct(v);
       lambda_min = std::max(0.0, v.dot(work_m_.head(m)));
     }
     const double s = std::sqrt(lambda_min);
