@@ -72,6 +72,7 @@ void step6D(benchmark::State& state, HandsStep& step) {
   }
   state.counters["nv"] = step.model.nv();
   state.counters["joints"] = step.model.numJoints();
+  state.counters["frames"] = step.model.numFrames();
 }
 
 }  // namespace
