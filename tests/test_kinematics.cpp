@@ -216,6 +216,89 @@ TEST(ForwardKinematics, SpatialThreeLinkArmWithPrismaticJointMatchesHandComposit
   }
 }
 
+TEST(ForwardKinematics, RevoluteJointsAboutEverySignedCoordinateAxisAndASkewAxis) {
+  const Isometry3d origin = pose(Vector3d(0.1, -0.2, 0.3), rpy(0.5, -0.4, 1.3));
+  const Isometry3d tip_in_child = pose(Vector3d(0.2, 0.1, -0.05), rpy(-0.3, 0.2, 0.6));
+  const Vector3d skew = Vector3d(1, -2, 2) / 3.0;
+  const std::vector<Vector3d> axes = {Vector3d::UnitX(),
+                                      -Vector3d::UnitX(),
+                                      Vector3d::UnitY(),
+                                      -Vector3d::UnitY(),
+                                      Vector3d::UnitZ(),
+                                      -Vector3d::UnitZ(),
+                                      skew};
+  std::mt19937 rng(29);
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    wbik::ModelBuilder b;
+    b.addLink({"base"}).addLink({"child"});
+    b.addJoint(joint("hinge", JointType::Revolute, "base", "child", origin, axes[a]));
+    b.addFrame("tip", "child", tip_in_child);
+    const wbik::Model model = b.build();
+    wbik::Data data(model);
+    for (int k = 0; k < 20; ++k) {
+      const Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
+      const double t = q[0];
+      Matrix3d turn;
+      switch (a) {
+        case 0:
+          turn = rotX(t);
+          break;
+        case 1:
+          turn = rotX(-t);
+          break;
+        case 2:
+          turn = rotY(t);
+          break;
+        case 3:
+          turn = rotY(-t);
+          break;
+        case 4:
+          turn = rotZ(t);
+          break;
+        case 5:
+          turn = rotZ(-t);
+          break;
+        default: {
+          // Rodrigues, written out: I + sin(t) K + (1 - cos(t)) K^2 with K = [skew]x.
+          Matrix3d K;
+          K << 0, -skew.z(), skew.y(), skew.z(), 0, -skew.x(), -skew.y(), skew.x(), 0;
+          turn = Matrix3d::Identity() + std::sin(t) * K + (1 - std::cos(t)) * K * K;
+        }
+      }
+      wbik::forwardKinematics(model, data, q);
+      const Isometry3d child = origin * pose(Vector3d::Zero(), turn);
+      const std::string what = "axis " + std::to_string(a);
+      expectPoseNear(framePose(model, data, "child"), child, kHandTolerance, what);
+      expectPoseNear(framePose(model, data, "tip"), child * tip_in_child, kHandTolerance, what);
+      EXPECT_LT((data.joint_axis[0] - origin.linear() * axes[a]).norm(), kHandTolerance) << what;
+    }
+  }
+}
+
+TEST(ForwardKinematics, TinyOriginRotationsAreNotTakenForIdentity) {
+  // cos(1e-9) rounds to exactly 1: these rotations have an identity diagonal, yet tilt a point
+  // one metre away by 1e-9 m, far above the 1e-12 tolerance.
+  const double tiny = 1e-9;
+  const Isometry3d origin = pose(Vector3d(0.0, 0.0, 0.1), rotX(tiny));
+  const Isometry3d tip_in_child = pose(Vector3d(0.0, 0.0, 1.0), rotX(-tiny));
+  ASSERT_EQ(std::cos(tiny), 1.0);
+  wbik::ModelBuilder b;
+  b.addLink({"base"}).addLink({"child"});
+  b.addJoint(joint("hinge", JointType::Revolute, "base", "child", origin, Vector3d::UnitZ()));
+  b.addFrame("tip", "child", tip_in_child);
+  b.addFrame("reach", "tip", translation(0.0, 1.0, 0.0));
+  const wbik::Model model = b.build();
+  wbik::Data data(model);
+  for (const double q : {0.0, 0.7, -2.1}) {
+    wbik::forwardKinematics(model, data, Eigen::VectorXd::Constant(1, q));
+    const Isometry3d child = origin * pose(Vector3d::Zero(), rotZ(q));
+    expectPoseNear(framePose(model, data, "child"), child, kHandTolerance, "child");
+    expectPoseNear(framePose(model, data, "tip"), child * tip_in_child, kHandTolerance, "tip");
+    expectPoseNear(framePose(model, data, "reach"),
+                   child * tip_in_child * translation(0.0, 1.0, 0.0), kHandTolerance, "reach");
+  }
+}
+
 TEST(ForwardKinematics, FloatingJointIsTranslationThenZyxEulerAngles) {
   const Isometry3d origin = pose(Vector3d(0.1, 0.2, 0.8), rpy(0.1, -0.2, 0.3));
   wbik::ModelBuilder b;

@@ -11,9 +11,11 @@
 
 namespace wbik {
 
-/// Rotation by `angle` about the unit vector `axis` (Rodrigues), one sincos.
-inline Eigen::Matrix3d axisRotation(const Eigen::Vector3d& axis, double angle) {
-  const double s = std::sin(angle), c = std::cos(angle), t = 1.0 - c;
+namespace detail {
+
+/// Rodrigues' rotation about the unit vector `axis`, from the sine and cosine of the angle.
+inline Eigen::Matrix3d rodrigues(const Eigen::Vector3d& axis, double s, double c) {
+  const double t = 1.0 - c;
   const double x = axis.x(), y = axis.y(), z = axis.z();
   Eigen::Matrix3d R;
   R << t * x * x + c, t * x * y - s * z, t * x * z + s * y,  //
@@ -22,8 +24,68 @@ inline Eigen::Matrix3d axisRotation(const Eigen::Vector3d& axis, double angle) {
   return R;
 }
 
+/// k when the unit vector `axis` is exactly +e_k or -e_k, as most URDF axes are; -1 otherwise.
+inline int coordinateAxis(const Eigen::Vector3d& axis) {
+  if (axis.y() == 0.0 && axis.z() == 0.0) return 0;
+  if (axis.x() == 0.0 && axis.z() == 0.0) return 1;
+  if (axis.x() == 0.0 && axis.y() == 0.0) return 2;
+  return -1;
+}
+
+/// R <- R * Rot(axis, angle). About a coordinate axis only two columns mix (12 products instead
+/// of building the Rodrigues matrix and a full 3x3 product).
+template <typename Rotation>
+inline void rotateAboutOwnAxis(Eigen::MatrixBase<Rotation>& R, const Eigen::Vector3d& axis,
+                               double angle) {
+  const double sine = std::sin(angle), c = std::cos(angle);  // one sincos
+  const int k = coordinateAxis(axis);
+  if (k < 0) {
+    const Eigen::Matrix3d before = R;
+    R.noalias() = before * rodrigues(axis, sine, c);
+    return;
+  }
+  // Rot(-e_k, q) = Rot(e_k, -q); the columns i, j after k (cyclically) span the turning plane.
+  const double s = axis[k] > 0.0 ? sine : -sine;
+  const int i = k == 2 ? 0 : k + 1, j = k == 0 ? 2 : k - 1;
+  const Eigen::Vector3d ci = R.col(i), cj = R.col(j);
+  R.col(i) = c * ci + s * cj;
+  R.col(j) = c * cj - s * ci;
+}
+
+/// Exact tests (no tolerance): a shortcut taken on them must give the same result as the product.
+inline bool isExactlyIdentity(const Eigen::Isometry3d::ConstLinearPart& R) {
+  return R(0, 0) == 1.0 && R(1, 1) == 1.0 && R(2, 2) == 1.0 && R(1, 0) == 0.0 && R(2, 0) == 0.0 &&
+         R(0, 1) == 0.0 && R(2, 1) == 0.0 && R(0, 2) == 0.0 && R(1, 2) == 0.0;
+}
+inline bool isExactlyZero(const Eigen::Isometry3d::ConstTranslationPart& t) {
+  return t.x() == 0.0 && t.y() == 0.0 && t.z() == 0.0;
+}
+
+/// out <- parent * placement for rigid transforms, writing only the rotation and translation
+/// blocks (the last row of `out` stays (0 0 0 1)). An identity rotation or a zero offset in
+/// `placement`, common in URDF trees, is skipped: the result is the same, exactly.
+inline void composeRigid(const Eigen::Isometry3d& parent, const Eigen::Isometry3d& placement,
+                         Eigen::Isometry3d& out) {
+  if (isExactlyZero(placement.translation()))
+    out.translation() = parent.translation();
+  else
+    out.translation().noalias() = parent.linear() * placement.translation() + parent.translation();
+  if (isExactlyIdentity(placement.linear()))
+    out.linear() = parent.linear();
+  else
+    out.linear().noalias() = parent.linear() * placement.linear();
+}
+
+}  // namespace detail
+
+/// Rotation by `angle` about the unit vector `axis` (Rodrigues), one sincos.
+inline Eigen::Matrix3d axisRotation(const Eigen::Vector3d& axis, double angle) {
+  return detail::rodrigues(axis, std::sin(angle), std::cos(angle));
+}
+
 /// World poses of every joint frame and every frame, and world joint axes: one forward pass.
-/// `q` must have model.nq() entries.
+/// `q` must have model.nq() entries. Only the rotation and translation blocks of the poses in
+/// `data` are written; Data keeps their last rows at (0 0 0 1).
 inline void forwardKinematics(const Model& model, Data& data,
                               const Eigen::Ref<const Eigen::VectorXd>& q) {
   const int n = model.numJoints();
@@ -41,14 +103,16 @@ inline void forwardKinematics(const Model& model, Data& data,
     Eigen::Isometry3d& pose = data.joint_pose[u];
     const int p = parents[u];
     if (p < 0) {
-      pose = placements[u];
+      pose.linear() = placements[u].linear();
+      pose.translation() = placements[u].translation();
     } else {
-      pose = data.joint_pose[static_cast<std::size_t>(p)] * placements[u];
+      detail::composeRigid(data.joint_pose[static_cast<std::size_t>(p)], placements[u], pose);
     }
     // The joint axis is invariant under its own rotation, so it is read before the motion.
     data.joint_axis[u].noalias() = pose.linear() * axes[u];
     if (types[u] == ElementaryJointType::Revolute) {
-      pose.linear() = pose.linear() * axisRotation(axes[u], qj);
+      auto R = pose.linear();
+      detail::rotateAboutOwnAxis(R, axes[u], qj);
     } else {
       pose.translation() += qj * data.joint_axis[u];
     }
@@ -56,8 +120,13 @@ inline void forwardKinematics(const Model& model, Data& data,
   const auto& frames = model.frames();
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const int p = frames[f].parent_joint;
-    data.frame_pose[f] = p < 0 ? frames[f].placement
-                               : data.joint_pose[static_cast<std::size_t>(p)] * frames[f].placement;
+    Eigen::Isometry3d& pose = data.frame_pose[f];
+    if (p < 0) {
+      pose.linear() = frames[f].placement.linear();
+      pose.translation() = frames[f].placement.translation();
+    } else {
+      detail::composeRigid(data.joint_pose[static_cast<std::size_t>(p)], frames[f].placement, pose);
+    }
   }
 }
 
