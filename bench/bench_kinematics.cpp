@@ -119,7 +119,8 @@ void checkAgainstKdl(WbikHands& wbik_hands, KdlHands& kdl_hands) {
     kdl_hands.jacobians(kdl_hands.pool[i]);
     const auto& frame_pose = wbik_hands.data.frame_pose;
     const auto pose_error = [](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-      return (a.matrix() - b.matrix()).cwiseAbs().maxCoeff();
+      return std::max((a.linear() - b.linear()).cwiseAbs().maxCoeff(),
+                      (a.translation() - b.translation()).cwiseAbs().maxCoeff());
     };
     pose_difference = std::max({pose_difference,
                                 pose_error(frame_pose[static_cast<std::size_t>(wbik_hands.left)],
