@@ -75,7 +75,9 @@ inline const char* toString(StepCode code) {
 struct SolverStatus {
   StepCode code = StepCode::Ok;
   int task_rows = 0;
-  /// Smallest singular value of J W^-1/2 (an inverse-iteration estimate), and the damping used.
+  /// Smallest singular value of J W^-1/2 and the damping lambda^2 used. The value is a lower
+  /// bound, sqrt(1 / trace((J W^-1 J^T)^-1)), when that already clears the damping threshold,
+  /// and an inverse-iteration estimate otherwise.
   double min_singular_value = 0.0;
   double damping = 0.0;
   bool damped = false;
@@ -103,8 +105,11 @@ class Solver {
                                               : options.unbounded_revolute_range;
     }
     held_out_.assign(static_cast<std::size_t>(nv), false);
+    active_columns_.reserve(static_cast<std::size_t>(nv));
+    held_columns_.reserve(static_cast<std::size_t>(nv));
+    active_weight_.setZero(nv);
+    updateActiveColumns();
     jacobian_.setZero(m, nv);
-    weighted_jacobian_.setZero(m, nv);
     system_.setZero(m, m);
     factor_.setZero(m, m);
     softness_.setZero(m);
@@ -113,11 +118,11 @@ class Solver {
     task_gradient_.setZero(m);
     work_m_.setZero(m);
     power_vector_ = Eigen::VectorXd::Ones(m).normalized();
+    weighted_task_gradient_.setZero(m);
     gradient_.setZero(nv);
     weighted_gradient_.setZero(nv);
     qdot_.setZero(nv);
     held_velocity_.setZero(nv);
-    work_nv_.setZero(nv);
   }
 
   const SolverOptions& options() const { return options_; }
@@ -135,6 +140,7 @@ class Solver {
     for (const std::string& name : dof_names)
       held[static_cast<std::size_t>(model_.dofIndex(name))] = true;
     held_out_ = held;
+    updateActiveColumns();
   }
   bool heldOut(int dof) const { return held_out_.at(static_cast<std::size_t>(dof)); }
 
@@ -145,6 +151,7 @@ class Solver {
         (inverse_weights.array() <= 0.0).any())
       throw std::invalid_argument("Solver: inverse weights must be nv finite values > 0");
     inverse_weight_ = inverse_weights;
+    updateActiveColumns();
   }
   const Eigen::VectorXd& inverseWeights() const { return inverse_weight_; }
 
@@ -169,10 +176,11 @@ class Solver {
     if (tasks_.maxDim() > capacity_) return fail(status, StepCode::TaskSetChanged);
     if (!tasks_.referencesValid()) return fail(status, StepCode::InvalidReference);
 
-    for (int i = 0; i < nv; ++i)
-      held_velocity_[i] = held_out_[static_cast<std::size_t>(i)] && held_out_velocity.size()
-                              ? held_out_velocity[i]
-                              : 0.0;
+    bool moving_held = false;
+    for (int c : held_columns_) {
+      held_velocity_[c] = held_out_velocity.size() ? held_out_velocity[c] : 0.0;
+      moving_held |= held_velocity_[c] != 0.0;
+    }
 
     forwardKinematics(model_, data, q);
     tasks_.resetCommands();
@@ -184,14 +192,13 @@ class Solver {
       gradient_.setZero();
     }
 
-    auto J = jacobian_.topRows(m);
     if (!factorize(m, status)) return fail(status, StepCode::NumericalFailure);
+    weightGradient(m, gradient_);
 
     if (cost_ && tasks_.hasIntervals()) {
       // Eq. 9: dH/dx = grad(H)^T J#, i.e. (J#)^T grad(H) = (J W^-1 J^T)^-1 J W^-1 grad(H).
-      weighted_gradient_ = activeWeights().cwiseProduct(gradient_);
-      task_gradient_.head(m).noalias() = J.lazyProduct(weighted_gradient_);
-      solveInPlace(m, task_gradient_.head(m));
+      task_gradient_.head(m) = weighted_task_gradient_.head(m);
+      solveInPlace(m, task_gradient_);
       tasks_.applyIntervals(task_gradient_.head(m));
     }
 
@@ -199,9 +206,12 @@ class Solver {
     if (!task_error_.head(m).allFinite()) return fail(status, StepCode::NumericalFailure);
     task_velocity_.head(m) = (options_.gain / dt) * task_error_.head(m);
     // Held-out motion disturbs the tasks; the IK compensates it (Section II.B).
-    task_velocity_.head(m).noalias() -= J.lazyProduct(held_velocity_);
-    jointVelocity(m, task_velocity_.head(m), gradient_, qdot_);
-    qdot_ += held_velocity_;
+    if (moving_held)
+      for (int c : held_columns_)
+        task_velocity_.head(m) -= held_velocity_[c] * jacobian_.col(c).head(m);
+    jointVelocity(m, task_velocity_, qdot_);
+    for (int c : held_columns_)
+      qdot_[c] = held_velocity_[c];
 
     if (options_.clamp_velocity) status.velocity_clamped = clampVelocity(qdot_);
     for (int i = 0; i < nv; ++i) {
@@ -236,8 +246,9 @@ class Solver {
     jacobian_.topRows(m) = J;
     softness_.head(m).setZero();
     if (!factorize(m, status, false)) return fail(status, StepCode::NumericalFailure);
-    gradient_ = gradient;
-    jointVelocity(m, xdot, gradient_, qdot);
+    weightGradient(m, gradient);
+    task_velocity_.head(m) = xdot;
+    jointVelocity(m, task_velocity_, qdot);
     return status;
   }
 
@@ -274,56 +285,86 @@ class Solver {
     return status;
   }
 
-  // W^-1 with held-out coordinates removed from the inversion (their weight is zero).
-  const Eigen::VectorXd& activeWeights() {
-    for (Eigen::Index i = 0; i < inverse_weight_.size(); ++i)
-      work_nv_[i] = held_out_[static_cast<std::size_t>(i)] ? 0.0 : inverse_weight_[i];
-    return work_nv_;
+  // W^-1 with held-out coordinates removed from the inversion (their weight is zero), and the
+  // columns that take part, so that the products below skip the others.
+  void updateActiveColumns() {
+    if (held_velocity_.size() == model_.nv()) held_velocity_.setZero();
+    active_columns_.clear();
+    held_columns_.clear();
+    for (int c = 0; c < model_.nv(); ++c) {
+      const bool held = held_out_[static_cast<std::size_t>(c)];
+      active_weight_[c] = held ? 0.0 : inverse_weight_[c];
+      (held ? held_columns_ : active_columns_).push_back(c);
+    }
   }
 
   // Factorises J W^-1 J^T (+ row softness + singularity damping) into factor_ (lower Cholesky).
   bool factorize(int m, SolverStatus& status, bool with_softness = true) {
-    auto J = jacobian_.topRows(m);
-    if (!J.allFinite()) return false;
+    if (!jacobian_.topRows(m).allFinite()) return false;
     if (m == 0) {
       status.min_singular_value = std::numeric_limits<double>::infinity();
       return true;
     }
-    const Eigen::VectorXd& w = activeWeights();
-    weighted_jacobian_.topRows(m) = J * w.asDiagonal();
+    // Lower triangle of A = sum over active columns c of w_c J_c J_c^T.
     auto A = system_.topLeftCorner(m, m);
-    A.noalias() = weighted_jacobian_.topRows(m).lazyProduct(J.transpose());
+    for (int j = 0; j < m; ++j)
+      for (int i = j; i < m; ++i)
+        A(i, j) = 0.0;
+    for (int c : active_columns_) {
+      const double w = active_weight_[c];
+      const double* col = jacobian_.col(c).data();
+      for (int j = 0; j < m; ++j) {
+        const double wj = w * col[j];
+        if (wj == 0.0) continue;
+        for (int i = j; i < m; ++i)
+          A(i, j) += col[i] * wj;
+      }
+    }
     if (with_softness) {
       tasks_.rowSoftness(softness_.head(m));
-      const double floor = 1e-12 * std::max(1.0, A.diagonal().maxCoeff());
+      double largest = 1.0;
+      for (int r = 0; r < m; ++r)
+        largest = std::max(largest, A(r, r));
+      const double floor = 1e-12 * largest;
       for (int r = 0; r < m; ++r)
         A(r, r) += softness_[r] * std::max(A(r, r), floor);
     }
-    // Smallest eigenvalue of A (= smallest squared singular value of J W^-1/2), by inverse
-    // iteration warm-started from the previous step's vector.
+    // Smallest eigenvalue of A (the squared smallest singular value of J W^-1/2): first the
+    // bound lambda_min >= 1 / trace(A^-1) = 1 / |L^-1|_F^2, which settles the common, regular
+    // case; below the threshold, inverse iteration warm-started from the previous step's vector.
+    const double t = options_.singular_threshold;
     double lambda_min = 0.0;
-    if (cholesky(m, 0.0)) {
-      auto v = power_vector_.head(m);
-      if (!(v.norm() > 0.5)) v.setOnes(), v.normalize();
-      for (int k = 0; k < 3; ++k) {
-        solveInPlace(m, v);
-        const double n = v.norm();
-        if (!(n > 0.0) || !std::isfinite(n)) break;
-        v /= n;
+    bool factorized = cholesky(m, 0.0);
+    if (factorized) {
+      lambda_min = 1.0 / inverseFactorNormSquared(m);
+      if (lambda_min < t * t) {
+        auto v = power_vector_.head(m);
+        if (!(v.norm() > 0.5)) v.setConstant(1.0 / std::sqrt(static_cast<double>(m)));
+        for (int k = 0; k < 3; ++k) {
+          solveInPlace(m, power_vector_);
+          const double n = v.norm();
+          if (!(n > 0.0) || !std::isfinite(n)) break;
+          v /= n;
+        }
+        double rayleigh = 0.0;  // v^T A v with A stored as its lower triangle
+        for (int j = 0; j < m; ++j) {
+          rayleigh += A(j, j) * v[j] * v[j];
+          for (int i = j + 1; i < m; ++i)
+            rayleigh += 2.0 * A(i, j) * v[i] * v[j];
+        }
+        lambda_min = std::max(0.0, rayleigh);
       }
-      work_m_.head(m).noalias() = A.lazyProduct(v);
-      lambda_min = std::max(0.0, v.dot(work_m_.head(m)));
     }
     const double s = std::sqrt(lambda_min);
     status.min_singular_value = s;
     double damping = 0.0;
-    if (s < options_.singular_threshold) {
-      const double r = options_.singular_threshold > 0.0 ? s / options_.singular_threshold : 0.0;
+    if (s < t) {
+      const double r = t > 0.0 ? s / t : 0.0;
       damping = (1.0 - r * r) * options_.max_damping;
     }
-    // A must factorise; if it still does not (more rows than DoFs, duplicated tasks), add more.
+    // A must factorise; if it does not (more rows than DoFs, duplicated tasks), add more.
     double extra = damping;
-    bool factorized = cholesky(m, extra);
+    if (!factorized || extra > 0.0) factorized = cholesky(m, extra);
     for (int k = 0; k < 200 && !factorized; ++k) {
       extra = std::max(2.0 * extra, 1e-12 + options_.max_damping);
       factorized = cholesky(m, extra);
@@ -347,8 +388,8 @@ class Solver {
     return true;
   }
 
-  // In-place Cholesky of system_ + lambda2 I into factor_ (lower). False when not positive
-  // definite.
+  // In-place Cholesky of system_ + lambda2 I (lower triangle) into factor_. False when not
+  // positive definite.
   bool cholesky(int m, double lambda2) {
     auto L = factor_.topLeftCorner(m, m);
     const auto A = system_.topLeftCorner(m, m);
@@ -359,42 +400,76 @@ class Solver {
       if (!(d > 1e-14 * (1.0 + std::abs(A(j, j))))) return false;
       const double ljj = std::sqrt(d);
       L(j, j) = ljj;
+      const double inv = 1.0 / ljj;
       for (int i = j + 1; i < m; ++i) {
         double x = A(i, j);
         for (int k = 0; k < j; ++k)
           x -= L(i, k) * L(j, k);
-        L(i, j) = x / ljj;
+        L(i, j) = x * inv;
       }
     }
     return true;
   }
 
-  // b <- (L L^T)^-1 b.
-  template <typename Vector>
-  void solveInPlace(int m, Vector&& b) const {
+  // |L^-1|_F^2 = trace(A^-1), column by column of L^-1 (forward substitution).
+  double inverseFactorNormSquared(int m) {
     const auto L = factor_.topLeftCorner(m, m);
-    L.template triangularView<Eigen::Lower>().solveInPlace(b);
-    L.transpose().template triangularView<Eigen::Upper>().solveInPlace(b);
+    double sum = 0.0;
+    for (int c = 0; c < m; ++c) {
+      auto x = work_m_.head(m);
+      for (int i = c; i < m; ++i) {
+        double v = i == c ? 1.0 : 0.0;
+        for (int k = c; k < i; ++k)
+          v -= L(i, k) * x[k];
+        x[i] = v / L(i, i);
+        sum += x[i] * x[i];
+      }
+    }
+    return sum;
   }
 
-  // qdot = W^-1 J^T y + (-alpha) (W^-1 g - W^-1 J^T (A^-1 J W^-1 g)), y = A^-1 xdot (eq. 2-3),
-  // without forming J# or N.
-  template <typename Out>
-  void jointVelocity(int m, const Eigen::Ref<const Eigen::VectorXd>& xdot,
-                     const Eigen::VectorXd& gradient, Out&& qdot) {
-    auto J = jacobian_.topRows(m);
-    const Eigen::VectorXd& w = activeWeights();
-    auto y = work_m_.head(m);
-    y = xdot;
-    const double alpha = options_.null_space_step;
-    if (alpha > 0.0) {
-      weighted_gradient_ = w.cwiseProduct(gradient);
-      // y = A^-1 (xdot + alpha J W^-1 g); qdot = W^-1 J^T y - alpha W^-1 g.
-      y.noalias() += alpha * J.lazyProduct(weighted_gradient_);
+  // b.head(m) <- (L L^T)^-1 b.head(m), by forward and back substitution.
+  void solveInPlace(int m, Eigen::VectorXd& b) const {
+    const auto L = factor_.topLeftCorner(m, m);
+    for (int i = 0; i < m; ++i) {
+      double v = b[i];
+      for (int k = 0; k < i; ++k)
+        v -= L(i, k) * b[k];
+      b[i] = v / L(i, i);
     }
-    solveInPlace(m, y);
-    qdot.noalias() = weighted_jacobian_.topRows(m).transpose().lazyProduct(y);
-    if (alpha > 0.0) qdot -= alpha * weighted_gradient_;
+    for (int i = m - 1; i >= 0; --i) {
+      double v = b[i];
+      for (int k = i + 1; k < m; ++k)
+        v -= L(k, i) * b[k];
+      b[i] = v / L(i, i);
+    }
+  }
+
+  // W^-1 g over the active columns, and J W^-1 g (used by eq. 9 and by eq. 2).
+  void weightGradient(int m, const Eigen::Ref<const Eigen::VectorXd>& gradient) {
+    weighted_task_gradient_.head(m).setZero();
+    for (int c : held_columns_)
+      weighted_gradient_[c] = 0.0;
+    for (int c : active_columns_) {
+      const double wg = active_weight_[c] * gradient[c];
+      weighted_gradient_[c] = wg;
+      if (wg != 0.0) weighted_task_gradient_.head(m) += wg * jacobian_.col(c).head(m);
+    }
+  }
+
+  // qdot = W^-1 J^T y - alpha W^-1 g, y = A^-1 (xdot + alpha J W^-1 g): eq. 2-3 without forming
+  // J# or N (N W^-1 g = W^-1 g - J# J W^-1 g). `xdot` holds the task velocity in its head.
+  template <typename Out>
+  void jointVelocity(int m, Eigen::VectorXd& xdot, Out&& qdot) {
+    const double alpha = options_.null_space_step;
+    if (alpha > 0.0) xdot.head(m) += alpha * weighted_task_gradient_.head(m);
+    solveInPlace(m, xdot);
+    for (int c : held_columns_)
+      qdot[c] = 0.0;
+    for (int c : active_columns_) {
+      const double jty = m > 0 ? jacobian_.col(c).head(m).dot(xdot.head(m)) : 0.0;
+      qdot[c] = active_weight_[c] * jty - alpha * weighted_gradient_[c];
+    }
   }
 
   const Model& model_;
@@ -404,9 +479,12 @@ class Solver {
   int capacity_ = 0;
   Eigen::VectorXd inverse_weight_;
   std::vector<bool> held_out_;
-  Eigen::MatrixXd jacobian_, weighted_jacobian_, system_, factor_;
+  std::vector<int> active_columns_, held_columns_;
+  Eigen::VectorXd active_weight_;
+  Eigen::MatrixXd jacobian_, system_, factor_;
   Eigen::VectorXd softness_, task_error_, task_velocity_, task_gradient_, work_m_, power_vector_;
-  Eigen::VectorXd gradient_, weighted_gradient_, qdot_, held_velocity_, work_nv_;
+  Eigen::VectorXd weighted_task_gradient_;
+  Eigen::VectorXd gradient_, weighted_gradient_, qdot_, held_velocity_;
 };
 
 }  // namespace wbik
