@@ -468,11 +468,27 @@ void checkAgainstHandWritten(WbikPouring& w, KdlPouring& k, CheckRun run) {
 }
 #endif
 
+// The whole example as the `pouring` binary runs it: the four cases of 10 s at 500 Hz, each
+// with its own set-up (issue 7 asks for well under a second).
+void pouringFourCases(benchmark::State& state, const wbik::Model& model) {
+  const pouring::Settings settings;
+  for (auto _ : state) {
+    double peak = 0.0;
+    for (const pouring::Intervals& intervals : pouring::paperCases())
+      peak += pouring::run(model, intervals, settings).peak_cost;
+    benchmark::DoNotOptimize(peak);
+  }
+  state.counters["steps"] = 4.0 * settings.duration / settings.dt;
+}
+
 }  // namespace
 
 void registerPouringBenchmarks() {
   static WbikPouring wbik_pouring;
   benchmark::RegisterBenchmark("BM_PouringStep/wbik", pouringStepWbik, std::ref(wbik_pouring));
+  benchmark::RegisterBenchmark("BM_PouringRun/four_cases", pouringFourCases,
+                               std::cref(wbik_pouring.model))
+      ->Unit(benchmark::kMillisecond);
 #ifdef WBIK_HAVE_KDL
   static KdlPouring kdl_pouring(wbik_pouring);
   checkAgainstHandWritten(wbik_pouring, kdl_pouring, CheckRun::Pool);
