@@ -22,39 +22,15 @@
 #include "wbik/tasks/attitude_2d_task.hpp"
 #include "wbik/urdf.hpp"
 
+#include "support/arm_model.hpp"
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
-/// A 4-DoF arm whose hand holds a "bottle" frame: yaw (z), shoulder pitch (y), forearm roll (x,
-/// along the forearm) and wrist pitch (y). At q = 0 every frame has the world orientation, so the
-/// bottle axis (its z) points exactly up.
 wbik::Model wristArm() {
-  wbik::ModelBuilder b;
-  b.addLink({"base"});
-  const char* links[] = {"turret", "upper_arm", "forearm", "hand"};
-  const char* joints[] = {"yaw", "pitch", "roll", "wrist"};
-  const Eigen::Vector3d axes[] = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(),
-                                  Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()};
-  const Eigen::Vector3d offsets[] = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 0.3),
-                                     Eigen::Vector3d(0.25, 0, 0), Eigen::Vector3d(0.2, 0, 0)};
-  for (int i = 0; i < 4; ++i) {
-    b.addLink({links[i], 1.0, Eigen::Vector3d(0.05, 0, 0), Eigen::Matrix3d::Identity() * 0.01});
-    wbik::JointSpec j;
-    j.name = joints[i];
-    j.type = wbik::JointType::Revolute;
-    j.parent = i == 0 ? "base" : links[i - 1];
-    j.child = links[i];
-    j.origin = Eigen::Isometry3d(Eigen::Translation3d(offsets[i]));
-    j.axis = axes[i];
-    j.lower = -3.0;
-    j.upper = 3.0;
-    j.velocity = 4.0;
-    b.addJoint(j);
-  }
-  b.addFrame("bottle", "hand", Eigen::Isometry3d(Eigen::Translation3d(0.05, 0, 0.05)));
-  return b.build();
+  return wbik_test::wristArm("bottle");
 }
 
 Eigen::Matrix3d frameRotation(const wbik::Model& model, const Eigen::VectorXd& q, int frame) {

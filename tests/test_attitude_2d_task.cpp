@@ -18,38 +18,15 @@
 #include "wbik/tasks/attitude_2d_task.hpp"
 #include "wbik/urdf.hpp"
 
+#include "support/arm_model.hpp"
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
-/// A 4-DoF arm: yaw (z), shoulder pitch (y), forearm roll (x, along the forearm), wrist pitch
-/// (y); a "tool" frame on the hand. At q = 0 all frames have the world orientation.
 wbik::Model wristArm() {
-  wbik::ModelBuilder b;
-  b.addLink({"base"});
-  const char* links[] = {"turret", "upper_arm", "forearm", "hand"};
-  const char* joints[] = {"yaw", "pitch", "roll", "wrist"};
-  const Eigen::Vector3d axes[] = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(),
-                                  Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()};
-  const Eigen::Vector3d offsets[] = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 0.3),
-                                     Eigen::Vector3d(0.25, 0, 0), Eigen::Vector3d(0.2, 0, 0)};
-  for (int i = 0; i < 4; ++i) {
-    b.addLink({links[i], 1.0, Eigen::Vector3d(0.05, 0, 0), Eigen::Matrix3d::Identity() * 0.01});
-    wbik::JointSpec j;
-    j.name = joints[i];
-    j.type = wbik::JointType::Revolute;
-    j.parent = i == 0 ? "base" : links[i - 1];
-    j.child = links[i];
-    j.origin = Eigen::Isometry3d(Eigen::Translation3d(offsets[i]));
-    j.axis = axes[i];
-    j.lower = -3.0;
-    j.upper = 3.0;
-    j.velocity = 4.0;
-    b.addJoint(j);
-  }
-  b.addFrame("tool", "hand", Eigen::Isometry3d(Eigen::Translation3d(0.05, 0, 0.05)));
-  return b.build();
+  return wbik_test::wristArm("tool");
 }
 
 double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {

@@ -6,24 +6,9 @@
 
 #include "support/arm_model.hpp"
 #include "wbik/joint_limit_cost.hpp"
+#include "wbik/tasks/position_task.hpp"
 
 namespace {
-
-// World position of a frame's origin: the simplest task, written here so that the solver's tests
-// depend on nothing but the solver.
-class FramePosition : public wbik::VectorTask {
- public:
-  FramePosition(const wbik::Model& model, const std::string& frame)
-      : VectorTask(frame, 3, 3), frame_(model.frameIndex(frame)) {}
-  void update(const wbik::Model& model, const wbik::Data& data,
-              Eigen::Ref<Eigen::MatrixXd> J) override {
-    value_ = data.frame_pose[static_cast<std::size_t>(frame_)].translation();
-    wbik::pointJacobian(model, data, frame_, Eigen::Vector3d::Zero(), J);
-  }
-
- private:
-  int frame_;
-};
 
 Eigen::VectorXd randomVector(int n, std::mt19937& rng) {
   std::normal_distribution<double> d;
@@ -39,7 +24,7 @@ struct SolveFixture : ::testing::Test {
   std::mt19937 rng{42};
   SolveFixture() {
     for (int k = 0; k < 2; ++k)
-      tasks.add<FramePosition>(model, "tip");  // 6 rows of capacity
+      tasks.add<wbik::PositionTask>(model, "tip");  // 6 rows of capacity
   }
 };
 
@@ -161,7 +146,7 @@ TEST(Solver, JointLimitCostStrictlyDecreasesWithoutTasks) {
 TEST(Solver, ReachesReachableTargetsAndKeepsHeldOutCoordinatesExactly) {
   const wbik::Model model = wbik_test::makeArm(7);
   wbik::TaskSet tasks;
-  auto& tip = tasks.add<FramePosition>(model, "tip");
+  auto& tip = tasks.add<wbik::PositionTask>(model, "tip");
   const wbik::JointLimitCost cost(model);
   wbik::SolverOptions options;
   options.null_space_step = 0.5;
@@ -194,7 +179,7 @@ TEST(Solver, ReachesReachableTargetsAndKeepsHeldOutCoordinatesExactly) {
 TEST(Solver, HeldOutVelocityIsAppliedAndCompensated) {
   const wbik::Model model = wbik_test::makeArm(7);
   wbik::TaskSet tasks;
-  auto& tip = tasks.add<FramePosition>(model, "tip");
+  auto& tip = tasks.add<wbik::PositionTask>(model, "tip");
   wbik::Solver solver(model, tasks, nullptr);
   solver.setHeldOut({"j0"});
   wbik::Data data(model);
@@ -217,8 +202,8 @@ TEST(Solver, HeldOutVelocityIsAppliedAndCompensated) {
 TEST(Solver, SingularAndOverdeterminedTasksStayFiniteAndReportDamping) {
   const wbik::Model model = wbik_test::makeArm(4);
   wbik::TaskSet tasks;
-  auto& a = tasks.add<FramePosition>(model, "tip");
-  auto& b = tasks.add<FramePosition>(model, "tip");  // duplicated: 6 rows, rank 3
+  auto& a = tasks.add<wbik::PositionTask>(model, "tip");
+  auto& b = tasks.add<wbik::PositionTask>(model, "tip");  // duplicated: 6 rows, rank 3
   wbik::Solver solver(model, tasks, nullptr);
   wbik::Data data(model);
   // Stretched arm (all zero) and a target beyond reach.
@@ -245,7 +230,7 @@ TEST(Solver, SingularAndOverdeterminedTasksStayFiniteAndReportDamping) {
 TEST(Solver, RejectsBadInputWithoutChangingTheState) {
   const wbik::Model model = wbik_test::makeArm(5);
   wbik::TaskSet tasks;
-  auto& tip = tasks.add<FramePosition>(model, "tip");
+  auto& tip = tasks.add<wbik::PositionTask>(model, "tip");
   wbik::Solver solver(model, tasks, nullptr);
   wbik::Data data(model);
   Eigen::VectorXd q = Eigen::VectorXd::Constant(model.nv(), 0.2);
@@ -273,7 +258,7 @@ TEST(Solver, RejectsBadInputWithoutChangingTheState) {
   EXPECT_THROW(wbik::Solver(model, tasks, nullptr, o), std::invalid_argument);
   EXPECT_THROW(solver.setInverseWeights(Eigen::VectorXd::Zero(model.nv())), std::invalid_argument);
   EXPECT_THROW(solver.setHeldOut({"j9"}), wbik::ModelError);
-  tasks.add<FramePosition>(model, "tip");
+  tasks.add<wbik::PositionTask>(model, "tip");
   EXPECT_EQ(solver.step(data, q, 0.01).code, wbik::StepCode::TaskSetChanged);
   Eigen::VectorXd qdot(model.nv());
   EXPECT_EQ(solver

@@ -8,22 +8,9 @@
 #include "support/arm_model.hpp"
 #include "wbik/joint_limit_cost.hpp"
 #include "wbik/solver.hpp"
+#include "wbik/tasks/position_task.hpp"
 
 namespace {
-
-class FramePosition : public wbik::VectorTask {
- public:
-  FramePosition(const wbik::Model& model, const std::string& frame)
-      : VectorTask(frame, 3, 3), frame_(model.frameIndex(frame)) {}
-  void update(const wbik::Model& model, const wbik::Data& data,
-              Eigen::Ref<Eigen::MatrixXd> J) override {
-    value_ = data.frame_pose[static_cast<std::size_t>(frame_)].translation();
-    wbik::pointJacobian(model, data, frame_, Eigen::Vector3d::Zero(), J);
-  }
-
- private:
-  int frame_;
-};
 
 TEST(SolverAllocation, TheCounterSeesAllocations) {
   wbik_test::AllocationScope scope;
@@ -41,8 +28,8 @@ TEST(SolverAllocation, TheCounterSeesAllocations) {
 TEST(SolverAllocation, StepAndSolveDoNotAllocate) {
   const wbik::Model model = wbik_test::makeArm(12);
   wbik::TaskSet tasks;
-  auto& a = tasks.add<FramePosition>(model, "tip");
-  auto& b = tasks.add<FramePosition>(model, "link5");
+  auto& a = tasks.add<wbik::PositionTask>(model, "tip");
+  auto& b = tasks.add<wbik::PositionTask>(model, "link5");
   const wbik::JointLimitCost cost(model);
   wbik::Solver solver(model, tasks, &cost);
   solver.setHeldOut({"j3"});

@@ -32,4 +32,34 @@ inline wbik::Model makeArm(int n) {
   return b.build();
 }
 
+/// A 4-DoF arm: yaw (z), shoulder pitch (y), forearm roll (x, along the forearm) and wrist pitch
+/// (y), limits +-3 rad, with a frame `frame` on the hand 0.05 m out and 0.05 m up. At q = 0 every
+/// frame has the world orientation, so the frame's z axis points exactly up.
+inline wbik::Model wristArm(const std::string& frame) {
+  wbik::ModelBuilder b;
+  b.addLink({"base"});
+  const char* links[] = {"turret", "upper_arm", "forearm", "hand"};
+  const char* joints[] = {"yaw", "pitch", "roll", "wrist"};
+  const Eigen::Vector3d axes[] = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(),
+                                  Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()};
+  const Eigen::Vector3d offsets[] = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 0.3),
+                                     Eigen::Vector3d(0.25, 0, 0), Eigen::Vector3d(0.2, 0, 0)};
+  for (int i = 0; i < 4; ++i) {
+    b.addLink({links[i], 1.0, Eigen::Vector3d(0.05, 0, 0), Eigen::Matrix3d::Identity() * 0.01});
+    wbik::JointSpec j;
+    j.name = joints[i];
+    j.type = wbik::JointType::Revolute;
+    j.parent = i == 0 ? "base" : links[i - 1];
+    j.child = links[i];
+    j.origin = Eigen::Isometry3d(Eigen::Translation3d(offsets[i]));
+    j.axis = axes[i];
+    j.lower = -3.0;
+    j.upper = 3.0;
+    j.velocity = 4.0;
+    b.addJoint(j);
+  }
+  b.addFrame(frame, "hand", Eigen::Isometry3d(Eigen::Translation3d(0.05, 0, 0.05)));
+  return b.build();
+}
+
 }  // namespace wbik_test
