@@ -10,28 +10,17 @@
 #include <random>
 #include <stdexcept>
 
+#include "support/command_tasks.hpp"
 #include "wbik/intervals/box_interval.hpp"
 #include "wbik/model_builder.hpp"
 #include "wbik/task_set.hpp"
 
+using wbik_test::AxisCommandTask;
+using wbik_test::VectorCommandTask;
+
 namespace {
 
 using Eigen::VectorXd;
-
-/// A task whose command is a plain vector; `dim` may exceed `command_size` (extra rows).
-class VectorCommandTask : public wbik::VectorTask {
- public:
-  VectorCommandTask(int command_size, int dim = -1)
-      : VectorTask("vector", dim < 0 ? command_size : dim, command_size) {}
-  void update(const wbik::Model&, const wbik::Data&, Eigen::Ref<Eigen::MatrixXd>) override {}
-};
-
-class AxisCommandTask : public wbik::AxisTask {
- public:
-  AxisCommandTask() : AxisTask("axis") {}
-  void update(const wbik::Model&, const wbik::Data&, Eigen::Ref<Eigen::MatrixXd>) override {}
-  void error(Eigen::Ref<Eigen::VectorXd> error) const override { error.setZero(); }
-};
 
 double uniform(std::mt19937& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);

@@ -11,7 +11,11 @@
 #include <random>
 #include <stdexcept>
 
+#include "support/command_tasks.hpp"
 #include "wbik/intervals/cone_interval.hpp"
+
+using wbik_test::AxisCommandTask;
+using wbik_test::VectorCommandTask;
 
 namespace {
 
@@ -19,21 +23,6 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 
 const double kPi = std::acos(-1.0);
-
-/// A 2-D attitude task whose auxiliary frame the test sets directly.
-class AxisCommandTask : public wbik::AxisTask {
- public:
-  AxisCommandTask() : AxisTask("axis") {}
-  void update(const wbik::Model&, const wbik::Data&, Eigen::Ref<Eigen::MatrixXd>) override {}
-  void error(Eigen::Ref<Eigen::VectorXd> error) const override { error.setZero(); }
-  void setAuxiliaryRotation(const Eigen::Matrix3d& aux) { aux_ = aux; }
-};
-
-class VectorCommandTask : public wbik::VectorTask {
- public:
-  VectorCommandTask() : VectorTask("vector", 2, 2) {}
-  void update(const wbik::Model&, const wbik::Data&, Eigen::Ref<Eigen::MatrixXd>) override {}
-};
 
 double uniform(std::mt19937& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);
@@ -79,7 +68,7 @@ void step(AxisCommandTask& task, wbik::Interval& interval, const Vector2d& gradi
 }
 
 TEST(ConeInterval, BindsOnlyToAxisTasks) {
-  VectorCommandTask vector;
+  VectorCommandTask vector(2);
   AxisCommandTask axis;
   axis.setReferenceAxis(Vector3d(1.0, 1.0, 0.0));
   wbik::ConeInterval cone(0.3, 1.0);

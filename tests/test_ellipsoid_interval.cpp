@@ -9,17 +9,15 @@
 #include <random>
 #include <stdexcept>
 
+#include "support/command_tasks.hpp"
 #include "wbik/intervals/ellipsoid_interval.hpp"
+
+using wbik_test::AxisCommandTask;
+using wbik_test::VectorCommandTask;
 
 namespace {
 
 using Eigen::VectorXd;
-
-class VectorCommandTask : public wbik::VectorTask {
- public:
-  explicit VectorCommandTask(int command_size) : VectorTask("vector", command_size, command_size) {}
-  void update(const wbik::Model&, const wbik::Data&, Eigen::Ref<Eigen::MatrixXd>) override {}
-};
 
 double uniform(std::mt19937& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);

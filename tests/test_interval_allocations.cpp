@@ -10,26 +10,16 @@
 #include <vector>
 
 #include "support/allocation_counter.hpp"
+#include "support/command_tasks.hpp"
 #include "wbik/intervals/box_interval.hpp"
 #include "wbik/intervals/cone_interval.hpp"
 #include "wbik/intervals/ellipsoid_interval.hpp"
 #include "wbik/intervals/scalar_interval.hpp"
 
+using wbik_test::AxisCommandTask;
+using wbik_test::VectorCommandTask;
+
 namespace {
-
-class VectorCommandTask : public wbik::VectorTask {
- public:
-  explicit VectorCommandTask(int command_size) : VectorTask("vector", command_size, command_size) {}
-  void update(const wbik::Model&, const wbik::Data&, Eigen::Ref<Eigen::MatrixXd>) override {}
-};
-
-class AxisCommandTask : public wbik::AxisTask {
- public:
-  AxisCommandTask() : AxisTask("axis") {}
-  void update(const wbik::Model&, const wbik::Data&, Eigen::Ref<Eigen::MatrixXd>) override {}
-  void error(Eigen::Ref<Eigen::VectorXd> error) const override { error.setZero(); }
-  void setAuxiliaryRotation(const Eigen::Matrix3d& aux) { aux_ = aux; }
-};
 
 /// Gradients large enough to hit the boundary often, drawn before any counting starts.
 std::vector<Eigen::VectorXd> randomGradients(int size, int count, unsigned seed) {

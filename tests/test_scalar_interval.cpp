@@ -9,22 +9,13 @@
 #include <random>
 #include <stdexcept>
 
+#include "support/command_tasks.hpp"
 #include "wbik/intervals/scalar_interval.hpp"
 
+using wbik_test::AxisCommandTask;
+using wbik_test::VectorCommandTask;
+
 namespace {
-
-class VectorCommandTask : public wbik::VectorTask {
- public:
-  explicit VectorCommandTask(int command_size) : VectorTask("scalar", command_size, command_size) {}
-  void update(const wbik::Model&, const wbik::Data&, Eigen::Ref<Eigen::MatrixXd>) override {}
-};
-
-class AxisCommandTask : public wbik::AxisTask {
- public:
-  AxisCommandTask() : AxisTask("axis") {}
-  void update(const wbik::Model&, const wbik::Data&, Eigen::Ref<Eigen::MatrixXd>) override {}
-  void error(Eigen::Ref<Eigen::VectorXd> error) const override { error.setZero(); }
-};
 
 double uniform(std::mt19937& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);
