@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "wbik/model.hpp"
+#include "wbik/random_configuration.hpp"
 #include "wbik/urdf.hpp"
 
 namespace wbik_bench {
@@ -28,24 +29,7 @@ inline const wbik::Model& asimo() {
   return model;
 }
 
-/// A configuration drawn uniformly inside the limits, `margin` (a fraction of each range) away
-/// from them; coordinates without limits are drawn in [-pi, pi].
-inline Eigen::VectorXd randomConfiguration(const wbik::Model& model, std::mt19937& rng,
-                                           double margin = 0.0) {
-  Eigen::VectorXd q(model.nq());
-  for (int i = 0; i < model.nq(); ++i) {
-    double lo = -3.14159, hi = 3.14159;
-    if (model.bounded()[static_cast<std::size_t>(i)]) {
-      lo = model.lowerLimits()[i];
-      hi = model.upperLimits()[i];
-      const double m = margin * (hi - lo);
-      lo += m;
-      hi -= m;
-    }
-    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
-  }
-  return q;
-}
+using wbik::randomConfiguration;
 
 /// Ends the program with `message`: set-up failures of a benchmark leave nothing worth timing.
 [[noreturn]] inline void fail(const std::string& message) {

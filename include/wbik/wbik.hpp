@@ -13,6 +13,7 @@
 #include "wbik/kinematics.hpp"
 #include "wbik/model.hpp"
 #include "wbik/model_builder.hpp"
+#include "wbik/random_configuration.hpp"
 #include "wbik/solver.hpp"
 #include "wbik/task.hpp"
 #include "wbik/task_set.hpp"

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "wbik/model.hpp"
+#include "wbik/random_configuration.hpp"
 #include "wbik/urdf.hpp"
 
 namespace wbik_test {
@@ -29,23 +30,7 @@ inline const wbik::Model& asimo() {
   return model;
 }
 
-/// A configuration drawn uniformly inside the limits (unbounded coordinates in [-pi, pi]).
-inline Eigen::VectorXd randomConfiguration(const wbik::Model& model, std::mt19937& rng,
-                                           double margin = 0.0) {
-  Eigen::VectorXd q(model.nq());
-  for (int i = 0; i < model.nq(); ++i) {
-    double lo = -3.14159, hi = 3.14159;
-    if (model.bounded()[static_cast<std::size_t>(i)]) {
-      lo = model.lowerLimits()[i];
-      hi = model.upperLimits()[i];
-      const double m = margin * (hi - lo);
-      lo += m;
-      hi -= m;
-    }
-    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
-  }
-  return q;
-}
+using wbik::randomConfiguration;
 
 /// Central finite-difference Jacobian of f: R^n -> R^m at x.
 inline Eigen::MatrixXd finiteDifferenceJacobian(
