@@ -35,10 +35,12 @@ struct WbikHands {
   int right = model.frameIndex("r_hand_ref");
   Jacobian6 J_left = Jacobian6::Zero(6, model.nv());
   Jacobian6 J_right = Jacobian6::Zero(6, model.nv());
+  // Both hands and the joints on their paths, as KDL's per-tip solvers compute.
+  wbik::KinematicSubset hands{model, {left, right}};
 
-  void poses(const Eigen::VectorXd& q) { wbik::forwardKinematics(model, data, q); }
+  void poses(const Eigen::VectorXd& q) { wbik::forwardKinematics(model, data, q, hands); }
   void jacobians(const Eigen::VectorXd& q) {
-    wbik::forwardKinematics(model, data, q);
+    wbik::forwardKinematics(model, data, q, hands);
     wbik::frameJacobian(model, data, left, J_left);
     wbik::frameJacobian(model, data, right, J_right);
   }

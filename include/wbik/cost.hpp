@@ -3,6 +3,7 @@
 // mapped into task intervals (eq. 9); joint-limit avoidance is one, collision distance another.
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "wbik/data.hpp"
 #include "wbik/model.hpp"
@@ -19,6 +20,12 @@ class Cost {
   virtual void gradient(const Model& model, const Data& data,
                         const Eigen::Ref<const Eigen::VectorXd>& q,
                         Eigen::Ref<Eigen::VectorXd> gradient) const = 0;
+  /// As Task::framesRead: appends the frames value() and gradient() read and returns true; the
+  /// default, false, means any pose in Data.
+  virtual bool framesRead(std::vector<int>& frames) const {
+    (void)frames;
+    return false;
+  }
 };
 
 }  // namespace wbik

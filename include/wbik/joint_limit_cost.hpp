@@ -3,7 +3,9 @@
 // normalised by the distance from the zero point to the limit on the side the joint is on.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 #include "wbik/cost.hpp"
 
@@ -20,6 +22,7 @@ class JointLimitCost : public Cost {
         weight_(Eigen::VectorXd::Ones(model.nv())) {
     for (int i = 0; i < model.nv(); ++i)
       if (!model.bounded()[static_cast<std::size_t>(i)]) weight_[i] = 0.0;
+    updateSlopes();
   }
 
   /// Per-coordinate weights (>= 0; 0 leaves a coordinate out, e.g. a floating base).
@@ -27,6 +30,7 @@ class JointLimitCost : public Cost {
     if (weights.size() != weight_.size() || !weights.allFinite() || (weights.array() < 0.0).any())
       throw std::invalid_argument("JointLimitCost: weights must be nv finite values >= 0");
     weight_ = weights;
+    updateSlopes();
   }
   const Eigen::VectorXd& weights() const { return weight_; }
 
@@ -44,8 +48,10 @@ class JointLimitCost : public Cost {
   /// square is what makes this the gradient of the cost the paper describes.
   void gradient(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> g) const {
     for (Eigen::Index i = 0; i < q.size(); ++i) {
-      const double span = q[i] >= zero_[i] ? upper_span_[i] : lower_span_[i];
-      g[i] = span > 0.0 ? weight_[i] * (q[i] - zero_[i]) / (span * span) : 0.0;
+      // Branch-free: which side a joint is on is not predictable from one call to the next.
+      const double deviation = q[i] - zero_[i];
+      g[i] =
+          std::max(deviation, 0.0) * upper_slope_[i] + std::min(deviation, 0.0) * lower_slope_[i];
     }
   }
 
@@ -57,6 +63,8 @@ class JointLimitCost : public Cost {
                 Eigen::Ref<Eigen::VectorXd> g) const override {
     gradient(q, g);
   }
+  /// Reads only q.
+  bool framesRead(std::vector<int>&) const override { return true; }
 
  private:
   double normalisedDeviation(Eigen::Index i, double qi) const {
@@ -64,7 +72,18 @@ class JointLimitCost : public Cost {
     return span > 0.0 ? (qi - zero_[i]) / span : 0.0;
   }
 
-  Eigen::VectorXd zero_, upper_span_, lower_span_, weight_;
+  // w / span^2 per side (0 for a zero-width side), so that the gradient needs no division.
+  void updateSlopes() {
+    auto slope = [](double w, double span) { return span > 0.0 ? w / (span * span) : 0.0; };
+    upper_slope_.resize(weight_.size());
+    lower_slope_.resize(weight_.size());
+    for (Eigen::Index i = 0; i < weight_.size(); ++i) {
+      upper_slope_[i] = slope(weight_[i], upper_span_[i]);
+      lower_slope_[i] = slope(weight_[i], lower_span_[i]);
+    }
+  }
+
+  Eigen::VectorXd zero_, upper_span_, lower_span_, weight_, upper_slope_, lower_slope_;
 };
 
 }  // namespace wbik

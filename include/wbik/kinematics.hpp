@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <vector>
 
 #include "wbik/data.hpp"
 #include "wbik/model.hpp"
@@ -83,51 +84,119 @@ inline Eigen::Matrix3d axisRotation(const Eigen::Vector3d& axis, double angle) {
   return detail::rodrigues(axis, std::sin(angle), std::cos(angle));
 }
 
+namespace detail {
+
+/// Position of every elementary joint (mimic joints included) from q.
+inline void updateJointPositions(const Model& model, Data& data,
+                                 const Eigen::Ref<const Eigen::VectorXd>& q) {
+  const auto& dofs = model.jointDofs();
+  const auto& multipliers = model.mimicMultipliers();
+  const auto& offsets = model.mimicOffsets();
+  for (int j = 0; j < model.numJoints(); ++j) {
+    const std::size_t u = static_cast<std::size_t>(j);
+    data.joint_position[j] = multipliers[u] * q[dofs[u]] + offsets[u];
+  }
+}
+
+/// World pose and axis of joint j from its parent's pose and its position (already updated).
+inline void updateJoint(const Model& model, Data& data, int j) {
+  const std::size_t u = static_cast<std::size_t>(j);
+  const Eigen::Isometry3d& placement = model.placements()[u];
+  const Eigen::Vector3d& axis = model.axes()[u];
+  const double qj = data.joint_position[j];
+  Eigen::Isometry3d& pose = data.joint_pose[u];
+  const int p = model.parents()[u];
+  if (p < 0) {
+    pose.linear() = placement.linear();
+    pose.translation() = placement.translation();
+  } else {
+    composeRigid(data.joint_pose[static_cast<std::size_t>(p)], placement, pose);
+  }
+  // The joint axis is invariant under its own rotation, so it is read before the motion.
+  data.joint_axis[u].noalias() = pose.linear() * axis;
+  if (model.jointTypes()[u] == ElementaryJointType::Revolute) {
+    auto R = pose.linear();
+    rotateAboutOwnAxis(R, axis, qj);
+  } else {
+    pose.translation() += qj * data.joint_axis[u];
+  }
+}
+
+/// World pose of frame f from its parent joint's pose (already updated).
+inline void updateFrame(const Model& model, Data& data, int f) {
+  const Frame& frame = model.frames()[static_cast<std::size_t>(f)];
+  Eigen::Isometry3d& pose = data.frame_pose[static_cast<std::size_t>(f)];
+  if (frame.parent_joint < 0) {
+    pose.linear() = frame.placement.linear();
+    pose.translation() = frame.placement.translation();
+  } else {
+    composeRigid(data.joint_pose[static_cast<std::size_t>(frame.parent_joint)], frame.placement,
+                 pose);
+  }
+}
+
+}  // namespace detail
+
 /// World poses of every joint frame and every frame, and world joint axes: one forward pass.
 /// `q` must have model.nq() entries. Only the rotation and translation blocks of the poses in
 /// `data` are written; Data keeps their last rows at (0 0 0 1).
 inline void forwardKinematics(const Model& model, Data& data,
                               const Eigen::Ref<const Eigen::VectorXd>& q) {
-  const int n = model.numJoints();
-  const auto& parents = model.parents();
-  const auto& placements = model.placements();
-  const auto& axes = model.axes();
-  const auto& dofs = model.jointDofs();
-  const auto& multipliers = model.mimicMultipliers();
-  const auto& offsets = model.mimicOffsets();
-  const auto& types = model.jointTypes();
-  for (int j = 0; j < n; ++j) {
-    const std::size_t u = static_cast<std::size_t>(j);
-    const double qj = multipliers[u] * q[dofs[u]] + offsets[u];
-    data.joint_position[j] = qj;
-    Eigen::Isometry3d& pose = data.joint_pose[u];
-    const int p = parents[u];
-    if (p < 0) {
-      pose.linear() = placements[u].linear();
-      pose.translation() = placements[u].translation();
-    } else {
-      detail::composeRigid(data.joint_pose[static_cast<std::size_t>(p)], placements[u], pose);
-    }
-    // The joint axis is invariant under its own rotation, so it is read before the motion.
-    data.joint_axis[u].noalias() = pose.linear() * axes[u];
-    if (types[u] == ElementaryJointType::Revolute) {
-      auto R = pose.linear();
-      detail::rotateAboutOwnAxis(R, axes[u], qj);
-    } else {
-      pose.translation() += qj * data.joint_axis[u];
-    }
+  detail::updateJointPositions(model, data, q);
+  for (int j = 0; j < model.numJoints(); ++j)
+    detail::updateJoint(model, data, j);
+  for (int f = 0; f < model.numFrames(); ++f)
+    detail::updateFrame(model, data, f);
+}
+
+/// Some frames and every joint on their paths to the root, in topological order: what a set of
+/// tasks reads. Forward kinematics over a subset leaves every other pose in Data untouched (joint
+/// positions are always all updated).
+class KinematicSubset {
+ public:
+  /// Every joint and frame of the model.
+  explicit KinematicSubset(const Model& model) {
+    for (int j = 0; j < model.numJoints(); ++j)
+      joints_.push_back(j);
+    for (int f = 0; f < model.numFrames(); ++f)
+      frames_.push_back(f);
   }
-  const auto& frames = model.frames();
-  for (std::size_t f = 0; f < frames.size(); ++f) {
-    const int p = frames[f].parent_joint;
-    Eigen::Isometry3d& pose = data.frame_pose[f];
-    if (p < 0) {
-      pose.linear() = frames[f].placement.linear();
-      pose.translation() = frames[f].placement.translation();
-    } else {
-      detail::composeRigid(data.joint_pose[static_cast<std::size_t>(p)], frames[f].placement, pose);
+  /// The given frames (indices into model.frames(); duplicates are fine, negative entries, the
+  /// world, are skipped) and their ancestors. Throws std::out_of_range for an index past the
+  /// model's frames.
+  KinematicSubset(const Model& model, const std::vector<int>& frames) {
+    std::vector<bool> joint_used(static_cast<std::size_t>(model.numJoints()), false);
+    std::vector<bool> frame_used(static_cast<std::size_t>(model.numFrames()), false);
+    for (int f : frames) {
+      if (f < 0) continue;
+      frame_used.at(static_cast<std::size_t>(f)) = true;
+      for (int j = model.frame(f).parent_joint; j >= 0 && !joint_used[static_cast<std::size_t>(j)];
+           j = model.parents()[static_cast<std::size_t>(j)])
+        joint_used[static_cast<std::size_t>(j)] = true;
     }
+    for (int j = 0; j < model.numJoints(); ++j)
+      if (joint_used[static_cast<std::size_t>(j)]) joints_.push_back(j);
+    for (int f = 0; f < model.numFrames(); ++f)
+      if (frame_used[static_cast<std::size_t>(f)]) frames_.push_back(f);
   }
+  /// Joint indices in topological order (each after its parent) and frame indices, ascending.
+  const std::vector<int>& joints() const { return joints_; }
+  const std::vector<int>& frames() const { return frames_; }
+
+ private:
+  std::vector<int> joints_, frames_;
+};
+
+/// Forward kinematics of the joints and frames of `subset` only (same results for those as the
+/// full pass).
+inline void forwardKinematics(const Model& model, Data& data,
+                              const Eigen::Ref<const Eigen::VectorXd>& q,
+                              const KinematicSubset& subset) {
+  detail::updateJointPositions(model, data, q);
+  for (int j : subset.joints())
+    detail::updateJoint(model, data, j);
+  for (int f : subset.frames())
+    detail::updateFrame(model, data, f);
 }
 
 /// World-frame translational Jacobian (3 x nv) of the point `point` given in frame `frame`'s

@@ -15,6 +15,7 @@
 
 #include "wbik/cost.hpp"
 #include "wbik/data.hpp"
+#include "wbik/detail/packed_ldlt.hpp"
 #include "wbik/errors.hpp"
 #include "wbik/kinematics.hpp"
 #include "wbik/model.hpp"
@@ -91,7 +92,11 @@ class Solver {
   /// `cost` may be null (no null-space motion, intervals stay at their reference); the model,
   /// task set and cost must outlive the solver.
   Solver(const Model& model, TaskSet& tasks, const Cost* cost, SolverOptions options = {})
-      : model_(model), tasks_(tasks), cost_(cost), options_(options) {
+      : model_(model),
+        tasks_(tasks),
+        cost_(cost),
+        options_(options),
+        kinematics_(readSubset(model, tasks, cost)) {
     validate(options);
     const int nv = model.nv();
     const int m = std::max(tasks.maxDim(), 1);
@@ -108,10 +113,18 @@ class Solver {
     active_columns_.reserve(static_cast<std::size_t>(nv));
     held_columns_.reserve(static_cast<std::size_t>(nv));
     active_weight_.setZero(nv);
+    clamp_lower_.setZero(nv);
+    clamp_upper_.setZero(nv);
+    root_weight_.setZero(nv);
     updateActiveColumns();
     jacobian_.setZero(m, nv);
-    system_.setZero(m, m);
-    factor_.setZero(m, m);
+    scaled_.setZero(nv, m);
+    system_.setZero(m * m);
+    factor_.setZero(m * m);
+    inverse_factor_.setZero(m * m);
+    inverse_diagonal_.setZero(m);
+    root_gradient_.setZero(nv);
+    work_nv_.setZero(nv);
     softness_.setZero(m);
     task_error_.setZero(m);
     task_velocity_.setZero(m);
@@ -157,7 +170,8 @@ class Solver {
 
   /// One closed-loop step at 1/dt: forward kinematics at q, task errors, intervals, the joint
   /// velocity (eq. 2), velocity clamping, integration and position clamping. `q` is changed
-  /// only when the returned status is ok.
+  /// only when the returned status is ok. Of the poses in `data`, only those the tasks and the
+  /// cost read are updated (kinematicSubset()); call forwardKinematics() for the others.
   SolverStatus step(Data& data, Eigen::Ref<Eigen::VectorXd> q, double dt) {
     return step(data, q, dt, Eigen::VectorXd::Map(held_velocity_.data(), 0));
   }
@@ -182,7 +196,7 @@ class Solver {
       moving_held |= held_velocity_[c] != 0.0;
     }
 
-    forwardKinematics(model_, data, q);
+    forwardKinematics(model_, data, q, kinematics_);
     tasks_.resetCommands();
     const int m = tasks_.update(model_, data, jacobian_);
     status.task_rows = m;
@@ -198,7 +212,7 @@ class Solver {
     if (cost_ && tasks_.hasIntervals()) {
       // Eq. 9: dH/dx = grad(H)^T J#, i.e. (J#)^T grad(H) = (J W^-1 J^T)^-1 J W^-1 grad(H).
       task_gradient_.head(m) = weighted_task_gradient_.head(m);
-      solveInPlace(m, task_gradient_);
+      solveInPlace(m, task_gradient_.data());
       tasks_.applyIntervals(task_gradient_.head(m));
     }
 
@@ -206,23 +220,28 @@ class Solver {
     if (!task_error_.head(m).allFinite()) return fail(status, StepCode::NumericalFailure);
     task_velocity_.head(m) = (options_.gain / dt) * task_error_.head(m);
     // Held-out motion disturbs the tasks; the IK compensates it (Section II.B).
-    if (moving_held)
-      for (int c : held_columns_)
+    if (moving_held) {
+      for (int c : held_columns_) {
+        if (!jacobian_.col(c).head(m).allFinite()) return fail(status, StepCode::NumericalFailure);
         task_velocity_.head(m) -= held_velocity_[c] * jacobian_.col(c).head(m);
+      }
+    }
     jointVelocity(m, task_velocity_, qdot_);
     for (int c : held_columns_)
       qdot_[c] = held_velocity_[c];
 
     if (options_.clamp_velocity) status.velocity_clamped = clampVelocity(qdot_);
-    for (int i = 0; i < nv; ++i) {
-      double qi = q[i] + dt * qdot_[i];
-      if (options_.clamp_position && model_.bounded()[static_cast<std::size_t>(i)] &&
-          !held_out_[static_cast<std::size_t>(i)]) {
-        const double clamped = std::clamp(qi, model_.lowerLimits()[i], model_.upperLimits()[i]);
-        status.position_clamped |= clamped != qi;
-        qi = clamped;
+    if (options_.clamp_position) {
+      bool clamped = false;
+      for (int i = 0; i < nv; ++i) {
+        const double free = q[i] + dt * qdot_[i];
+        const double qi = std::min(std::max(free, clamp_lower_[i]), clamp_upper_[i]);
+        clamped |= qi != free;
+        q[i] = qi;
       }
-      q[i] = qi;
+      status.position_clamped = clamped;
+    } else {
+      q += dt * qdot_;
     }
     return status;
   }
@@ -252,6 +271,10 @@ class Solver {
     return status;
   }
 
+  /// The joints and frames step() updates: those the tasks and the cost read (Task::framesRead),
+  /// or all of them when one of these may read any.
+  const KinematicSubset& kinematicSubset() const { return kinematics_; }
+
   /// Buffers of the last step, for logging and tests.
   const Eigen::MatrixXd& jacobian() const { return jacobian_; }
   const Eigen::VectorXd& jointVelocity() const { return qdot_; }
@@ -273,6 +296,12 @@ class Solver {
       throw std::invalid_argument("SolverOptions: unbounded ranges must be finite and > 0");
   }
 
+  static KinematicSubset readSubset(const Model& model, const TaskSet& tasks, const Cost* cost) {
+    std::vector<int> frames;
+    const bool known = tasks.framesRead(frames) && (!cost || cost->framesRead(frames));
+    return known ? KinematicSubset(model, frames) : KinematicSubset(model);
+  }
+
   bool isPrismatic(int dof) const {
     for (int j = 0; j < model_.numJoints(); ++j)
       if (model_.jointDofs()[static_cast<std::size_t>(j)] == dof)
@@ -285,72 +314,89 @@ class Solver {
     return status;
   }
 
-  // W^-1 with held-out coordinates removed from the inversion (their weight is zero), and the
-  // columns that take part, so that the products below skip the others.
+  // W^-1 with held-out coordinates removed from the inversion (their weight is zero), the
+  // columns that take part, and the clamping bounds (+-inf where a coordinate is not clamped).
   void updateActiveColumns() {
     if (held_velocity_.size() == model_.nv()) held_velocity_.setZero();
     active_columns_.clear();
     held_columns_.clear();
+    const double inf = std::numeric_limits<double>::infinity();
     for (int c = 0; c < model_.nv(); ++c) {
-      const bool held = held_out_[static_cast<std::size_t>(c)];
+      const std::size_t u = static_cast<std::size_t>(c);
+      const bool held = held_out_[u];
       active_weight_[c] = held ? 0.0 : inverse_weight_[c];
       (held ? held_columns_ : active_columns_).push_back(c);
+      const bool clamped = model_.bounded()[u] && !held;
+      clamp_lower_[c] = clamped ? model_.lowerLimits()[c] : -inf;
+      clamp_upper_[c] = clamped ? model_.upperLimits()[c] : inf;
+    }
+    root_weight_.resize(static_cast<Eigen::Index>(active_columns_.size()));
+    for (std::size_t k = 0; k < active_columns_.size(); ++k)
+      root_weight_[static_cast<Eigen::Index>(k)] = std::sqrt(active_weight_[active_columns_[k]]);
+  }
+
+  // Packs B^T = (J W^-1/2)^T over the active columns: row k of scaled_ is column k of B, so that
+  // A = B B^T is a set of contiguous dot products and J^T y one matrix-vector product.
+  void packScaledJacobian(int m) {
+    const Eigen::Index na = root_weight_.size();
+    for (Eigen::Index k = 0; k < na; ++k) {
+      const int c = active_columns_[static_cast<std::size_t>(k)];
+      const double r = root_weight_[k];
+      for (int i = 0; i < m; ++i)
+        scaled_(k, i) = r * jacobian_(i, c);
     }
   }
 
-  // Factorises J W^-1 J^T (+ row softness + singularity damping) into factor_ (lower Cholesky).
+  // Factorises J W^-1 J^T (+ row softness + singularity damping) as L D L^T: rows packed with
+  // leading dimension m in factor_, D^-1 in inverse_diagonal_. False for a non-finite Jacobian.
   bool factorize(int m, SolverStatus& status, bool with_softness = true) {
-    if (!jacobian_.topRows(m).allFinite()) return false;
     if (m == 0) {
       status.min_singular_value = std::numeric_limits<double>::infinity();
       return true;
     }
-    // Lower triangle of A = sum over active columns c of w_c J_c J_c^T.
-    auto A = system_.topLeftCorner(m, m);
-    for (int j = 0; j < m; ++j)
-      for (int i = j; i < m; ++i)
-        A(i, j) = 0.0;
-    for (int c : active_columns_) {
-      const double w = active_weight_[c];
-      const double* col = jacobian_.col(c).data();
-      for (int j = 0; j < m; ++j) {
-        const double wj = w * col[j];
-        if (wj == 0.0) continue;
-        for (int i = j; i < m; ++i)
-          A(i, j) += col[i] * wj;
-      }
-    }
+    packScaledJacobian(m);
+    // Lower triangle of A = B B^T, row-major packed: A[i m + j], j <= i.
+    double* A = system_.data();
+    detail::gramLower(m, scaled_.data(), scaled_.outerStride(), root_weight_.size(), A);
+    // A non-finite entry in an active column reaches its row's diagonal (a sum of squares);
+    // held-out columns are checked where they are used.
+    for (int r = 0; r < m; ++r)
+      if (!std::isfinite(A[r * m + r])) return false;
     if (with_softness) {
       tasks_.rowSoftness(softness_.head(m));
       double largest = 1.0;
       for (int r = 0; r < m; ++r)
-        largest = std::max(largest, A(r, r));
+        largest = std::max(largest, A[r * m + r]);
       const double floor = 1e-12 * largest;
       for (int r = 0; r < m; ++r)
-        A(r, r) += softness_[r] * std::max(A(r, r), floor);
+        A[r * m + r] += softness_[r] * std::max(A[r * m + r], floor);
     }
-    // Smallest eigenvalue of A (the squared smallest singular value of J W^-1/2): first the
-    // bound lambda_min >= 1 / trace(A^-1) = 1 / |L^-1|_F^2, which settles the common, regular
-    // case; below the threshold, inverse iteration warm-started from the previous step's vector.
+    // Smallest eigenvalue of A (the squared smallest singular value of J W^-1/2): lower bounds
+    // from det and trace, then lambda_min >= 1 / trace(A^-1), settle the common, regular case;
+    // below the threshold, inverse iteration warm-started from the previous step's vector.
     const double t = options_.singular_threshold;
     double lambda_min = 0.0;
     bool factorized = cholesky(m, 0.0);
     if (factorized) {
-      lambda_min = 1.0 / inverseFactorNormSquared(m);
+      lambda_min = detail::smallestEigenvalueBound(m, A, inverse_diagonal_.data());
+      if (lambda_min < t * t)
+        lambda_min = std::max(
+            lambda_min, 1.0 / detail::traceOfInverse(m, factor_.data(), inverse_diagonal_.data(),
+                                                     inverse_factor_.data()));
       if (lambda_min < t * t) {
         auto v = power_vector_.head(m);
         if (!(v.norm() > 0.5)) v.setConstant(1.0 / std::sqrt(static_cast<double>(m)));
         for (int k = 0; k < 3; ++k) {
-          solveInPlace(m, power_vector_);
+          solveInPlace(m, power_vector_.data());
           const double n = v.norm();
           if (!(n > 0.0) || !std::isfinite(n)) break;
           v /= n;
         }
         double rayleigh = 0.0;  // v^T A v with A stored as its lower triangle
-        for (int j = 0; j < m; ++j) {
-          rayleigh += A(j, j) * v[j] * v[j];
-          for (int i = j + 1; i < m; ++i)
-            rayleigh += 2.0 * A(i, j) * v[i] * v[j];
+        for (int i = 0; i < m; ++i) {
+          rayleigh += A[i * m + i] * v[i] * v[i];
+          for (int j = 0; j < i; ++j)
+            rayleigh += 2.0 * A[i * m + j] * v[i] * v[j];
         }
         lambda_min = std::max(0.0, rayleigh);
       }
@@ -388,73 +434,26 @@ class Solver {
     return true;
   }
 
-  // In-place Cholesky of system_ + lambda2 I (lower triangle) into factor_. False when not
-  // positive definite.
+  // A + lambda2 I = L D L^T into factor_ and inverse_diagonal_; false when not positive definite.
   bool cholesky(int m, double lambda2) {
-    auto L = factor_.topLeftCorner(m, m);
-    const auto A = system_.topLeftCorner(m, m);
-    for (int j = 0; j < m; ++j) {
-      double d = A(j, j) + lambda2;
-      for (int k = 0; k < j; ++k)
-        d -= L(j, k) * L(j, k);
-      if (!(d > 1e-14 * (1.0 + std::abs(A(j, j))))) return false;
-      const double ljj = std::sqrt(d);
-      L(j, j) = ljj;
-      const double inv = 1.0 / ljj;
-      for (int i = j + 1; i < m; ++i) {
-        double x = A(i, j);
-        for (int k = 0; k < j; ++k)
-          x -= L(i, k) * L(j, k);
-        L(i, j) = x * inv;
-      }
-    }
-    return true;
+    return detail::factorLdlt(m, system_.data(), lambda2, factor_.data(), inverse_diagonal_.data(),
+                              work_m_.data());
   }
 
-  // |L^-1|_F^2 = trace(A^-1), column by column of L^-1 (forward substitution).
-  double inverseFactorNormSquared(int m) {
-    const auto L = factor_.topLeftCorner(m, m);
-    double sum = 0.0;
-    for (int c = 0; c < m; ++c) {
-      auto x = work_m_.head(m);
-      for (int i = c; i < m; ++i) {
-        double v = i == c ? 1.0 : 0.0;
-        for (int k = c; k < i; ++k)
-          v -= L(i, k) * x[k];
-        x[i] = v / L(i, i);
-        sum += x[i] * x[i];
-      }
-    }
-    return sum;
+  // b[0..m) <- A^-1 b with the factors of the last factorisation.
+  void solveInPlace(int m, double* b) const {
+    detail::solveLdlt(m, factor_.data(), inverse_diagonal_.data(), b);
   }
 
-  // b.head(m) <- (L L^T)^-1 b.head(m), by forward and back substitution.
-  void solveInPlace(int m, Eigen::VectorXd& b) const {
-    const auto L = factor_.topLeftCorner(m, m);
-    for (int i = 0; i < m; ++i) {
-      double v = b[i];
-      for (int k = 0; k < i; ++k)
-        v -= L(i, k) * b[k];
-      b[i] = v / L(i, i);
-    }
-    for (int i = m - 1; i >= 0; --i) {
-      double v = b[i];
-      for (int k = i + 1; k < m; ++k)
-        v -= L(k, i) * b[k];
-      b[i] = v / L(i, i);
-    }
-  }
-
-  // W^-1 g over the active columns, and J W^-1 g (used by eq. 9 and by eq. 2).
+  // W^-1 g (zero on held-out coordinates) and J W^-1 g = B (W^-1/2 g), used by eq. 9 and eq. 2.
   void weightGradient(int m, const Eigen::Ref<const Eigen::VectorXd>& gradient) {
-    weighted_task_gradient_.head(m).setZero();
-    for (int c : held_columns_)
-      weighted_gradient_[c] = 0.0;
-    for (int c : active_columns_) {
-      const double wg = active_weight_[c] * gradient[c];
-      weighted_gradient_[c] = wg;
-      if (wg != 0.0) weighted_task_gradient_.head(m) += wg * jacobian_.col(c).head(m);
-    }
+    weighted_gradient_ = active_weight_.cwiseProduct(gradient);
+    const Eigen::Index na = root_weight_.size();
+    for (Eigen::Index k = 0; k < na; ++k)
+      root_gradient_[k] = root_weight_[k] * gradient[active_columns_[static_cast<std::size_t>(k)]];
+    if (m > 0)
+      weighted_task_gradient_.head(m).noalias() =
+          scaled_.topLeftCorner(na, m).transpose() * root_gradient_.head(na);
   }
 
   // qdot = W^-1 J^T y - alpha W^-1 g, y = A^-1 (xdot + alpha J W^-1 g): eq. 2-3 without forming
@@ -463,12 +462,18 @@ class Solver {
   void jointVelocity(int m, Eigen::VectorXd& xdot, Out&& qdot) {
     const double alpha = options_.null_space_step;
     if (alpha > 0.0) xdot.head(m) += alpha * weighted_task_gradient_.head(m);
-    solveInPlace(m, xdot);
+    solveInPlace(m, xdot.data());
+    const Eigen::Index na = root_weight_.size();
+    if (m > 0) {
+      work_nv_.head(na).noalias() = scaled_.topLeftCorner(na, m) * xdot.head(m);
+    } else {
+      work_nv_.head(na).setZero();
+    }
     for (int c : held_columns_)
       qdot[c] = 0.0;
-    for (int c : active_columns_) {
-      const double jty = m > 0 ? jacobian_.col(c).head(m).dot(xdot.head(m)) : 0.0;
-      qdot[c] = active_weight_[c] * jty - alpha * weighted_gradient_[c];
+    for (Eigen::Index k = 0; k < na; ++k) {
+      const int c = active_columns_[static_cast<std::size_t>(k)];
+      qdot[c] = root_weight_[k] * work_nv_[k] - alpha * weighted_gradient_[c];
     }
   }
 
@@ -476,14 +481,17 @@ class Solver {
   TaskSet& tasks_;
   const Cost* cost_;
   SolverOptions options_;
+  KinematicSubset kinematics_;
   int capacity_ = 0;
   Eigen::VectorXd inverse_weight_;
   std::vector<bool> held_out_;
   std::vector<int> active_columns_, held_columns_;
-  Eigen::VectorXd active_weight_;
-  Eigen::MatrixXd jacobian_, system_, factor_;
+  Eigen::VectorXd active_weight_, root_weight_, clamp_lower_, clamp_upper_;
+  Eigen::MatrixXd jacobian_, scaled_;
+  // capacity^2 entries each; the first m^2 hold the packed m x m matrices of the current step.
+  Eigen::VectorXd system_, factor_, inverse_factor_, inverse_diagonal_;
   Eigen::VectorXd softness_, task_error_, task_velocity_, task_gradient_, work_m_, power_vector_;
-  Eigen::VectorXd weighted_task_gradient_;
+  Eigen::VectorXd weighted_task_gradient_, root_gradient_, work_nv_;
   Eigen::VectorXd gradient_, weighted_gradient_, qdot_, held_velocity_;
 };
 

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "wbik/data.hpp"
 #include "wbik/model.hpp"
@@ -36,6 +37,14 @@ class Task {
   /// larger values soften it. Tasks that blend rows in and out (Attitude1DTask at its poles)
   /// use it; it is relative to the row's own diagonal entry of J W^-1 J^T.
   virtual void rowSoftness(Eigen::Ref<Eigen::VectorXd> softness) const { softness.setZero(); }
+
+  /// Appends the frames whose poses update() reads (frame indices; -1 entries for the world are
+  /// ignored) and returns true, so that the solver updates only those and the joints on their
+  /// paths. The default, false, means "any pose in Data": full forward kinematics each step.
+  virtual bool framesRead(std::vector<int>& frames) const {
+    (void)frames;
+    return false;
+  }
 
   /// False when the user-given reference is not usable (NaN/Inf); the solver then rejects a step.
   virtual bool referenceIsValid() const = 0;

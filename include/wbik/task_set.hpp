@@ -50,6 +50,14 @@ class TaskSet {
   /// First row of task i in the stacked vector (valid for active tasks after update()).
   int rowOffset(int i) const { return entries_[static_cast<std::size_t>(i)].row; }
 
+  /// Appends the frames the tasks read (Task::framesRead); false when one of them may read any.
+  bool framesRead(std::vector<int>& frames) const {
+    bool known = true;
+    for (const Entry& e : entries_)
+      known = e.task->framesRead(frames) && known;
+    return known;
+  }
+
   // ---- hot path, used by the solver; none of these allocate ----
 
   bool referencesValid() const {

@@ -61,6 +61,10 @@ class Attitude1DTask : public VectorTask {
                  const Attitude1DOptions& options = {});
 
   void update(const Model& model, const Data& data, Eigen::Ref<Eigen::MatrixXd> jacobian) override;
+  bool framesRead(std::vector<int>& frames) const override {
+    frames.insert(frames.end(), {frame_, reference_direction_.frame, initial_tilt_.frame});
+    return true;
+  }
   /// Uses the command at the time of the call (an interval may move it after update()); it is
   /// clamped to [0, pi], the range of phi.
   void error(Eigen::Ref<Eigen::VectorXd> error) const override;

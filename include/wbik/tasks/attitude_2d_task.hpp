@@ -50,6 +50,10 @@ class Attitude2DTask : public AxisTask {
                  const Attitude2DOptions& options = {});
 
   void update(const Model& model, const Data& data, Eigen::Ref<Eigen::MatrixXd> jacobian) override;
+  bool framesRead(std::vector<int>& frames) const override {
+    frames.insert(frames.end(), {frame_, has_fallback_ ? fallback_.frame : -1});
+    return true;
+  }
   /// The rotation vector that turns a_g onto the current command, in the aux x and y axes: (0,
   /// phi) for the command of the last update(); an interval may have moved the command since.
   void error(Eigen::Ref<Eigen::VectorXd> error) const override;

@@ -22,6 +22,8 @@ class JointTask : public VectorTask {
   explicit JointTask(const Model& model) : JointTask(model, model.dofNames()) {}
 
   void update(const Model& model, const Data& data, Eigen::Ref<Eigen::MatrixXd> jacobian) override;
+  /// Reads only the joint positions.
+  bool framesRead(std::vector<int>&) const override { return true; }
 
   /// The coordinate index of each row.
   const std::vector<int>& coordinates() const { return dofs_; }

@@ -40,6 +40,10 @@ class OrientationTask : public Task {
   int referenceFrame() const { return reference_frame_; }
 
   void update(const Model& model, const Data& data, Eigen::Ref<Eigen::MatrixXd> jacobian) override;
+  bool framesRead(std::vector<int>& frames) const override {
+    frames.insert(frames.end(), {frame_, reference_frame_});
+    return true;
+  }
   void error(Eigen::Ref<Eigen::VectorXd> error) const override;
   bool referenceIsValid() const override { return reference_.allFinite(); }
   void resetCommand() override { command_ = reference_; }

@@ -28,6 +28,10 @@ class PositionTask : public VectorTask {
                std::string_view expressed_in = "", Axes axes = Axes());
 
   void update(const Model& model, const Data& data, Eigen::Ref<Eigen::MatrixXd> jacobian) override;
+  bool framesRead(std::vector<int>& frames) const override {
+    frames.insert(frames.end(), {frame_, reference_frame_});
+    return true;
+  }
 
   int frame() const { return frame_; }
   /// The frame x is expressed in, -1 for the world.

@@ -32,6 +32,10 @@ class RelativePositionTask : public VectorTask {
                              Eigen::Vector3d::Zero(), projected_in, axes) {}
 
   void update(const Model& model, const Data& data, Eigen::Ref<Eigen::MatrixXd> jacobian) override;
+  bool framesRead(std::vector<int>& frames) const override {
+    frames.insert(frames.end(), {frame_b_, frame_g_, projection_frame_});
+    return true;
+  }
 
   int frameB() const { return frame_b_; }
   int frameG() const { return frame_g_; }
