@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "wbik/data.hpp"
+#include "wbik/detail/sincos.hpp"
 #include "wbik/model.hpp"
 
 namespace wbik {
@@ -33,12 +34,12 @@ inline int coordinateAxis(const Eigen::Vector3d& axis) {
   return -1;
 }
 
-/// R <- R * Rot(axis, angle). About a coordinate axis only two columns mix (12 products instead
-/// of building the Rodrigues matrix and a full 3x3 product).
+/// R <- R * Rot(axis, angle), given the sine and cosine of the angle. About a coordinate axis
+/// only two columns mix (12 products instead of building the Rodrigues matrix and a full 3x3
+/// product).
 template <typename Rotation>
 inline void rotateAboutOwnAxis(Eigen::MatrixBase<Rotation>& R, const Eigen::Vector3d& axis,
-                               double angle) {
-  const double sine = std::sin(angle), c = std::cos(angle);  // one sincos
+                               double sine, double c) {
   const int k = coordinateAxis(axis);
   if (k < 0) {
     const Eigen::Matrix3d before = R;
@@ -86,16 +87,19 @@ inline Eigen::Matrix3d axisRotation(const Eigen::Vector3d& axis, double angle) {
 
 namespace detail {
 
-/// Position of every elementary joint (mimic joints included) from q.
+/// Position of every elementary joint (mimic joints included) from q, and its sine and cosine,
+/// all joints in one batch.
 inline void updateJointPositions(const Model& model, Data& data,
                                  const Eigen::Ref<const Eigen::VectorXd>& q) {
   const auto& dofs = model.jointDofs();
   const auto& multipliers = model.mimicMultipliers();
   const auto& offsets = model.mimicOffsets();
-  for (int j = 0; j < model.numJoints(); ++j) {
+  const int n = model.numJoints();
+  for (int j = 0; j < n; ++j) {
     const std::size_t u = static_cast<std::size_t>(j);
     data.joint_position[j] = multipliers[u] * q[dofs[u]] + offsets[u];
   }
+  sinCos(data.joint_position.data(), data.joint_sin.data(), data.joint_cos.data(), n);
 }
 
 /// World pose and axis of joint j from its parent's pose and its position (already updated).
@@ -116,7 +120,7 @@ inline void updateJoint(const Model& model, Data& data, int j) {
   data.joint_axis[u].noalias() = pose.linear() * axis;
   if (model.jointTypes()[u] == ElementaryJointType::Revolute) {
     auto R = pose.linear();
-    rotateAboutOwnAxis(R, axis, qj);
+    rotateAboutOwnAxis(R, axis, data.joint_sin[j], data.joint_cos[j]);
   } else {
     pose.translation() += qj * data.joint_axis[u];
   }

@@ -214,8 +214,14 @@ inline void Attitude1DTask::update(const Model& model, const Data& data,
   // psi, chi: spherical angles of a about the held axis, regular everywhere except a = +-h.
   const Eigen::Vector3d u = h.cross(e);  // in-plane, orthogonal to e, towards positive psi
   const double along_e = a.dot(e), along_u = a.dot(u);
-  in_plane_angle_ = std::atan2(along_u, along_e);
-  out_of_plane_angle_ = std::asin(std::clamp(a.dot(h), -1.0, 1.0));
+  if (w > 0.0) {
+    in_plane_angle_ = std::atan2(along_u, along_e);
+    out_of_plane_angle_ = std::asin(std::clamp(a.dot(h), -1.0, 1.0));
+  } else {
+    // Away from the poles h is the regular tilt axis, orthogonal to a: psi = phi and chi = 0.
+    in_plane_angle_ = phi;
+    out_of_plane_angle_ = 0.0;
+  }
   const Eigen::Vector3d a_cross_h = a.cross(h);
   const double cos_chi = a_cross_h.norm();
   // d chi/dt = (a x h) . omega / cos chi; where w = 0, h is orthogonal to a and cos chi = 1.

@@ -1,0 +1,95 @@
+// The batched sine and cosine of forward kinematics against std::sin / std::cos: both paths
+// (pairs in SSE2 registers, the scalar remainder), every quadrant, the reduction near multiples
+// of pi/2, large angles and the fallback for huge and non-finite ones.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "wbik/detail/sincos.hpp"
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Distance in units of the last place of `expected` (at least the smallest normal's spacing).
+double ulps(double value, double expected) {
+  const double spacing =
+      std::nextafter(std::abs(expected), std::numeric_limits<double>::infinity()) -
+      std::abs(expected);
+  return std::abs(value - expected) / std::max(spacing, std::numeric_limits<double>::denorm_min());
+}
+
+void expectClose(const std::vector<double>& x, double max_ulps, double max_absolute) {
+  std::vector<double> s(x.size()), c(x.size());
+  wbik::detail::sinCos(x.data(), s.data(), c.data(), static_cast<int>(x.size()));
+  double worst_ulps = 0.0, worst_absolute = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    worst_absolute = std::max(
+        {worst_absolute, std::abs(s[i] - std::sin(x[i])), std::abs(c[i] - std::cos(x[i]))});
+    if (std::abs(x[i]) < 2.0 * kPi)
+      worst_ulps = std::max({worst_ulps, ulps(s[i], std::sin(x[i])), ulps(c[i], std::cos(x[i]))});
+    // The scalar path gives the same numbers as the vector path.
+    double s1 = 0.0, c1 = 0.0;
+    wbik::detail::sinCosScalar(x[i], s1, c1);
+    ASSERT_EQ(s1, s[i]) << "x = " << x[i];
+    ASSERT_EQ(c1, c[i]) << "x = " << x[i];
+  }
+  EXPECT_LE(worst_ulps, max_ulps);
+  EXPECT_LE(worst_absolute, max_absolute);
+}
+
+TEST(SinCos, JointRangeWithinTwoUlps) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> angle(-2.0 * kPi, 2.0 * kPi);
+  std::vector<double> x(200001);  // odd: the last one goes through the scalar remainder
+  for (double& v : x)
+    v = angle(rng);
+  expectClose(x, 2.0, 4.5e-16);
+}
+
+TEST(SinCos, EveryQuadrantBoundaryAndSign) {
+  std::vector<double> x;
+  for (int k = -4000; k <= 4000; ++k)
+    for (double d : {-1e-9, -1e-15, 0.0, 1e-15, 1e-9, 0.3, kPi / 4.0})
+      x.push_back(k * (kPi / 2.0) + d);
+  x.insert(x.end(), {0.0, -0.0, 1e-300, -1e-300, std::numeric_limits<double>::denorm_min()});
+  expectClose(x, 2.0, 4.5e-16);
+  double s = 1.0, c = 0.0;
+  wbik::detail::sinCosScalar(-0.0, s, c);
+  EXPECT_EQ(c, 1.0);
+  EXPECT_EQ(s, 0.0);
+}
+
+TEST(SinCos, LargeAnglesKeepAbsoluteAccuracy) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> angle(-1e5, 1e5);
+  std::vector<double> x(100000);
+  for (double& v : x)
+    v = angle(rng);
+  expectClose(x, std::numeric_limits<double>::infinity(), 4.5e-16);
+}
+
+TEST(SinCos, HugeAndNonFiniteAnglesFallBackToLibm) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  // Mixed into pairs with ordinary angles, so that a pair with one bad lane is exercised.
+  const std::vector<double> x = {1e5 + 1.0, 0.5, -3e7, 1.0, 1e300, inf, -inf, nan, 2.0};
+  std::vector<double> s(x.size()), c(x.size());
+  wbik::detail::sinCos(x.data(), s.data(), c.data(), static_cast<int>(x.size()));
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (std::isfinite(x[i])) {
+      EXPECT_EQ(s[i], std::abs(x[i]) > 1e5 ? std::sin(x[i]) : s[i]);
+      EXPECT_NEAR(s[i], std::sin(x[i]), 4.5e-16) << x[i];
+      EXPECT_NEAR(c[i], std::cos(x[i]), 4.5e-16) << x[i];
+    } else {
+      EXPECT_TRUE(std::isnan(s[i])) << x[i];
+      EXPECT_TRUE(std::isnan(c[i])) << x[i];
+    }
+  }
+}
+
+}  // namespace
