@@ -4,10 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -795,6 +798,215 @@ TEST(ExpressInFrame, IsTheInverseRotationAppliedToEveryColumn) {
     for (int c = 0; c < 7; ++c)
       for (int r = 0; r < 3; ++r)
         EXPECT_NEAR(local(r, c), R.col(r).dot(J.col(c)), 1e-15);
+  }
+}
+
+}  // namespace
+
+// ---- KinematicSubset and forward kinematics over a subset ----
+
+namespace {
+
+/// The joints on the paths from `frames` to the root, by walking Model::parents() by hand;
+/// ascending.
+std::vector<int> jointsOnPathsToRoot(const wbik::Model& model, const std::vector<int>& frames) {
+  std::set<int> joints;
+  for (int f : frames) {
+    if (f < 0) continue;
+    for (int j = model.frames()[static_cast<std::size_t>(f)].parent_joint; j >= 0;
+         j = model.parents()[static_cast<std::size_t>(j)])
+      joints.insert(j);
+  }
+  return {joints.begin(), joints.end()};
+}
+
+/// `frames` without negative entries and duplicates, ascending.
+std::vector<int> sortedFrames(const std::vector<int>& frames) {
+  std::set<int> sorted;
+  for (int f : frames)
+    if (f >= 0) sorted.insert(f);
+  return {sorted.begin(), sorted.end()};
+}
+
+std::vector<int> allIndices(int n) {
+  std::vector<int> v;
+  for (int i = 0; i < n; ++i)
+    v.push_back(i);
+  return v;
+}
+
+bool contains(const std::vector<int>& v, int x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
+
+/// Every joint position, pose (rotation and translation blocks) and axis set to NaN.
+void fillWithNaN(wbik::Data& data) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  data.joint_position.setConstant(nan);
+  for (Isometry3d& T : data.joint_pose) {
+    T.linear().setConstant(nan);
+    T.translation().setConstant(nan);
+  }
+  for (Vector3d& a : data.joint_axis)
+    a.setConstant(nan);
+  for (Isometry3d& T : data.frame_pose) {
+    T.linear().setConstant(nan);
+    T.translation().setConstant(nan);
+  }
+}
+
+bool isAllNaN(const Isometry3d& T) {
+  return T.linear().array().isNaN().all() && T.translation().array().isNaN().all();
+}
+
+void expectValidSubset(const wbik::Model& model, const std::vector<int>& frames) {
+  const wbik::KinematicSubset subset(model, frames);
+  EXPECT_EQ(subset.frames(), sortedFrames(frames));
+  EXPECT_EQ(subset.joints(), jointsOnPathsToRoot(model, frames));
+  // Topological: every joint's parent is in the subset, before it.
+  const std::vector<int>& joints = subset.joints();
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    const int parent = model.parents()[static_cast<std::size_t>(joints[k])];
+    if (parent < 0) continue;
+    const auto it = std::find(joints.begin(), joints.end(), parent);
+    EXPECT_TRUE(it != joints.end() && it < joints.begin() + static_cast<std::ptrdiff_t>(k))
+        << "joint " << joints[k] << " before its parent " << parent;
+  }
+}
+
+TEST(KinematicSubset, OfTheWholeModelHasEveryJointAndFrame) {
+  for (const wbik::Model& model : {wbik_test::asimo(), MimicModel::build()}) {
+    const wbik::KinematicSubset subset(model);
+    EXPECT_EQ(subset.joints(), allIndices(model.numJoints()));
+    EXPECT_EQ(subset.frames(), allIndices(model.numFrames()));
+  }
+}
+
+TEST(KinematicSubset, HasTheFramesAndExactlyTheJointsOnTheirPathsToTheRoot) {
+  const wbik::Model& model = wbik_test::asimo();
+  const int bottle = model.frameIndex("bottle_tip"), glass = model.frameIndex("glass_orifice");
+  const wbik::KinematicSubset pouring(model, {glass, bottle});
+  EXPECT_EQ(pouring.frames(), (std::vector<int>{std::min(bottle, glass), std::max(bottle, glass)}));
+  for (const char* arm_joint : {"l_shoulder_pitch", "l_elbow", "l_wrist", "r_shoulder_pitch",
+                                "r_elbow", "r_wrist", "ub_pan", "heel_x"})
+    EXPECT_TRUE(contains(pouring.joints(), model.jointIndex(arm_joint))) << arm_joint;
+  for (const char* head_joint : {"head_pan", "head_tilt"})
+    EXPECT_FALSE(contains(pouring.joints(), model.jointIndex(head_joint))) << head_joint;
+
+  // Duplicates, the world (-1), unsorted lists; frames attached to the world; nothing at all.
+  expectValidSubset(model, {bottle, glass});
+  expectValidSubset(model, {glass, -1, bottle, bottle, -1, glass, glass});
+  expectValidSubset(model, {model.frameIndex("head_camera")});
+  expectValidSubset(model, {model.frameIndex(model.rootName())});
+  expectValidSubset(model, {});
+  expectValidSubset(model, {-1, -1});
+  for (int f = 0; f < model.numFrames(); ++f)
+    expectValidSubset(model, {f});
+  expectValidSubset(model, allIndices(model.numFrames()));
+  const wbik::KinematicSubset everything(model, allIndices(model.numFrames()));
+  EXPECT_EQ(everything.joints(), allIndices(model.numJoints()))
+      << "every joint of ASIMO moves some frame";
+
+  std::mt19937 rng(201);
+  std::uniform_int_distribution<int> count(0, 7), frame(-2, model.numFrames() - 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<int> frames(static_cast<std::size_t>(count(rng)));
+    for (int& f : frames)
+      f = frame(rng);
+    expectValidSubset(model, frames);
+  }
+
+  const wbik::Model mimic = MimicModel::build();
+  expectValidSubset(mimic, {mimic.frameIndex("a_tip")});
+  expectValidSubset(mimic, {mimic.frameIndex("b_tip"), mimic.frameIndex("base")});
+}
+
+TEST(KinematicSubset, AFrameIndexPastTheModelThrows) {
+  const wbik::Model& model = wbik_test::asimo();
+  const int n = model.numFrames();
+  EXPECT_THROW(wbik::KinematicSubset(model, {n}), std::out_of_range);
+  EXPECT_THROW(wbik::KinematicSubset(model, {0, 1, n + 7}), std::out_of_range);
+  EXPECT_THROW(wbik::KinematicSubset(model, {std::numeric_limits<int>::max()}), std::out_of_range);
+  EXPECT_NO_THROW(wbik::KinematicSubset(model, {n - 1}));
+}
+
+/// Forward kinematics over the subset of `frames` into NaN-filled Data, at many random
+/// configurations, against the full pass: the subset's poses and axes bit for bit, everything
+/// else untouched, the joint positions complete.
+void expectSubsetForwardKinematicsMatchesFullPass(const wbik::Model& model,
+                                                  const std::vector<int>& frames, unsigned seed) {
+  const wbik::KinematicSubset subset(model, frames);
+  wbik::Data full(model), partial(model);
+  fillWithNaN(partial);
+  std::mt19937 rng(seed);
+  for (int trial = 0; trial < 100; ++trial) {
+    const Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
+    wbik::forwardKinematics(model, full, q);
+    wbik::forwardKinematics(model, partial, q, subset);
+    EXPECT_EQ(partial.joint_position, full.joint_position);
+    for (int j = 0; j < model.numJoints(); ++j) {
+      const std::size_t u = static_cast<std::size_t>(j);
+      if (contains(subset.joints(), j)) {
+        ASSERT_TRUE(full.joint_pose[u].matrix().allFinite());
+        EXPECT_EQ(partial.joint_pose[u].matrix(), full.joint_pose[u].matrix())
+            << model.jointNames()[u];
+        EXPECT_EQ(partial.joint_axis[u], full.joint_axis[u]) << model.jointNames()[u];
+      } else {
+        EXPECT_TRUE(isAllNaN(partial.joint_pose[u])) << model.jointNames()[u] << " was written";
+        EXPECT_TRUE(partial.joint_axis[u].array().isNaN().all())
+            << model.jointNames()[u] << " was written";
+      }
+    }
+    for (int f = 0; f < model.numFrames(); ++f) {
+      const std::size_t u = static_cast<std::size_t>(f);
+      if (contains(subset.frames(), f)) {
+        ASSERT_TRUE(full.frame_pose[u].matrix().allFinite());
+        EXPECT_EQ(partial.frame_pose[u].matrix(), full.frame_pose[u].matrix())
+            << model.frame(f).name;
+      } else {
+        EXPECT_TRUE(isAllNaN(partial.frame_pose[u])) << model.frame(f).name << " was written";
+      }
+    }
+  }
+}
+
+TEST(ForwardKinematicsOnASubset, MatchesTheFullPassBitForBitOnAsimo) {
+  const wbik::Model& model = wbik_test::asimo();
+  const int bottle = model.frameIndex("bottle_tip"), glass = model.frameIndex("glass_orifice");
+  expectSubsetForwardKinematicsMatchesFullPass(model, {bottle, glass}, 211);
+  expectSubsetForwardKinematicsMatchesFullPass(model, {bottle}, 212);
+  expectSubsetForwardKinematicsMatchesFullPass(
+      model, {model.frameIndex("head_camera"), model.frameIndex("upper_body")}, 213);
+  expectSubsetForwardKinematicsMatchesFullPass(model, {model.frameIndex(model.rootName())}, 214);
+  expectSubsetForwardKinematicsMatchesFullPass(model, {}, 215);
+  expectSubsetForwardKinematicsMatchesFullPass(model, allIndices(model.numFrames()), 216);
+}
+
+TEST(ForwardKinematicsOnASubset, MatchesTheFullPassWithMimicJointsInOtherBranches) {
+  // The master of the mimics in branch b is in branch a: with only a_tip's joints updated, the
+  // positions of b's mimic joints are still complete.
+  const wbik::Model model = MimicModel::build();
+  expectSubsetForwardKinematicsMatchesFullPass(model, {model.frameIndex("a_tip")}, 221);
+  expectSubsetForwardKinematicsMatchesFullPass(model, {model.frameIndex("b_tip")}, 222);
+}
+
+TEST(ForwardKinematicsOnASubset, OfTheWholeModelIsTheFullPass) {
+  const wbik::Model& model = wbik_test::asimo();
+  const wbik::KinematicSubset subset(model);
+  wbik::Data full(model), partial(model);
+  fillWithNaN(partial);
+  std::mt19937 rng(231);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
+    wbik::forwardKinematics(model, full, q);
+    wbik::forwardKinematics(model, partial, q, subset);
+    EXPECT_EQ(partial.joint_position, full.joint_position);
+    for (std::size_t j = 0; j < full.joint_pose.size(); ++j) {
+      EXPECT_EQ(partial.joint_pose[j].matrix(), full.joint_pose[j].matrix());
+      EXPECT_EQ(partial.joint_axis[j], full.joint_axis[j]);
+    }
+    for (std::size_t f = 0; f < full.frame_pose.size(); ++f)
+      EXPECT_EQ(partial.frame_pose[f].matrix(), full.frame_pose[f].matrix());
   }
 }
 

@@ -2,13 +2,23 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <functional>
+#include <limits>
+#include <memory>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "support/allocation_counter.hpp"
 #include "support/task_test_helpers.hpp"
 #include "support/test_support.hpp"
+#include "wbik/joint_limit_cost.hpp"
+#include "wbik/kinematics.hpp"
+#include "wbik/solver.hpp"
+#include "wbik/tasks/attitude_1d_task.hpp"
+#include "wbik/tasks/attitude_2d_task.hpp"
 #include "wbik/tasks/center_of_mass_task.hpp"
 #include "wbik/tasks/joint_task.hpp"
 #include "wbik/tasks/orientation_task.hpp"
@@ -237,6 +247,385 @@ TEST(TaskSet, UpdateAndErrorDoNotAllocate) {
 TEST(TaskSet, UpdateAndErrorDoNotAllocateOnAsimo) {
   if (!wbik_test::haveAsimo()) GTEST_SKIP() << "models/asimo21.urdf not present";
   expectNoAllocation(wbik_test::asimo(), {"bottle_tip", "glass_orifice", "upper_body"});
+}
+
+}  // namespace
+
+// ---- Task::framesRead: forward kinematics of only the frames a task reads is enough ----
+
+namespace {
+
+using TaskFactory = std::function<std::unique_ptr<wbik::Task>()>;
+
+/// Every joint position, pose (rotation and translation blocks) and axis set to NaN.
+void fillWithNaN(wbik::Data& data) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  data.joint_position.setConstant(nan);
+  for (Eigen::Isometry3d& T : data.joint_pose) {
+    T.linear().setConstant(nan);
+    T.translation().setConstant(nan);
+  }
+  for (Eigen::Vector3d& a : data.joint_axis)
+    a.setConstant(nan);
+  for (Eigen::Isometry3d& T : data.frame_pose) {
+    T.linear().setConstant(nan);
+    T.translation().setConstant(nan);
+  }
+}
+
+bool contains(const std::vector<int>& v, int x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
+
+/// Two tasks made alike by `make`, updated in lockstep along `configurations`: one on Data after
+/// the full forward kinematics, one on NaN-filled Data after forward kinematics of the subset of
+/// the frames it declares. Jacobian, error and row softness must be identical. Returns the frames.
+std::vector<int> expectSubsetSuffices(const wbik::Model& model, const TaskFactory& make,
+                                      const std::vector<Eigen::VectorXd>& configurations) {
+  const std::unique_ptr<wbik::Task> on_full = make(), on_subset = make();
+  std::vector<int> frames;
+  EXPECT_TRUE(on_subset->framesRead(frames)) << on_subset->name();
+  const wbik::KinematicSubset subset(model, frames);
+  wbik::Data full(model), partial(model);
+  fillWithNaN(partial);
+  const int dim = on_full->dim();
+  Eigen::MatrixXd J_full(dim, model.nv()), J_subset(dim, model.nv());
+  Eigen::VectorXd e_full(dim), e_subset(dim), s_full(dim), s_subset(dim);
+  for (const Eigen::VectorXd& q : configurations) {
+    wbik::forwardKinematics(model, full, q);
+    wbik::forwardKinematics(model, partial, q, subset);
+    on_full->update(model, full, J_full);
+    on_subset->update(model, partial, J_subset);
+    on_full->error(e_full);
+    on_subset->error(e_subset);
+    on_full->rowSoftness(s_full);
+    on_subset->rowSoftness(s_subset);
+    if (!J_full.allFinite() || !e_full.allFinite()) {
+      ADD_FAILURE() << on_full->name() << ": not finite after the full forward kinematics";
+      return frames;
+    }
+    EXPECT_EQ(J_subset, J_full) << on_full->name();
+    EXPECT_EQ(e_subset, e_full) << on_full->name();
+    EXPECT_EQ(s_subset, s_full) << on_full->name();
+  }
+  return frames;
+}
+
+std::vector<Eigen::VectorXd> randomConfigurations(const wbik::Model& model, unsigned seed,
+                                                  int count = 100) {
+  std::mt19937 rng(seed);
+  std::vector<Eigen::VectorXd> qs;
+  for (int k = 0; k < count; ++k)
+    qs.push_back(wbik_test::randomConfiguration(model, rng));
+  return qs;
+}
+
+/// q0 and then small random steps from it (a short trajectory that stays near q0).
+std::vector<Eigen::VectorXd> walkFrom(const Eigen::VectorXd& q0, unsigned seed, double step) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, step);
+  std::vector<Eigen::VectorXd> qs{q0};
+  for (int k = 0; k < 20; ++k) {
+    Eigen::VectorXd q = qs.back();
+    for (Eigen::Index i = 0; i < q.size(); ++i)
+      q[i] += noise(rng);
+    qs.push_back(q);
+  }
+  return qs;
+}
+
+Eigen::Matrix3d frameRotation(const wbik::Model& model, const Eigen::VectorXd& q,
+                              const std::string& frame) {
+  wbik::Data data(model);
+  wbik::forwardKinematics(model, data, q);
+  return data.frame_pose[static_cast<std::size_t>(model.frameIndex(frame))].linear();
+}
+
+template <class T, class... Args>
+TaskFactory factory(Args... args) {
+  return [=]() -> std::unique_ptr<wbik::Task> { return std::make_unique<T>(args...); };
+}
+
+class FramesReadOnAsimo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!wbik_test::haveAsimo()) GTEST_SKIP() << "models/asimo21.urdf not present";
+  }
+  const wbik::Model& model() const { return wbik_test::asimo(); }
+  int frame(const char* name) const { return model().frameIndex(name); }
+  // The pouring frames are on the arms; the head joints move only head_camera.
+  const Eigen::Vector3d p{0.01, -0.02, 0.03};
+  const Eigen::Vector3d p2{-0.03, 0.01, 0.02};
+};
+
+TEST_F(FramesReadOnAsimo, PositionTask) {
+  const wbik::Model& m = model();
+  auto frames = expectSubsetSuffices(
+      m, factory<wbik::PositionTask>(std::cref(m), "bottle_tip", p, "", Axes()),
+      randomConfigurations(m, 301));
+  EXPECT_TRUE(contains(frames, frame("bottle_tip")));
+  frames = expectSubsetSuffices(m,
+                                factory<wbik::PositionTask>(std::cref(m), "bottle_tip", p,
+                                                            "head_camera", Axes{Axis::X, Axis::Z}),
+                                randomConfigurations(m, 302));
+  EXPECT_TRUE(contains(frames, frame("head_camera")));
+  expectSubsetSuffices(
+      m, factory<wbik::PositionTask>(std::cref(m), "glass_orifice", p, "bottle_tip", Axes()),
+      randomConfigurations(m, 303));
+}
+
+TEST_F(FramesReadOnAsimo, RelativePositionTask) {
+  const wbik::Model& m = model();
+  expectSubsetSuffices(m,
+                       factory<wbik::RelativePositionTask>(std::cref(m), "bottle_tip", p,
+                                                           "glass_orifice", p2, "", Axes()),
+                       randomConfigurations(m, 311));
+  const auto frames = expectSubsetSuffices(
+      m,
+      factory<wbik::RelativePositionTask>(std::cref(m), "bottle_tip", p, "glass_orifice", p2,
+                                          "head_camera", Axes{Axis::Y, Axis::Z}),
+      randomConfigurations(m, 312));
+  for (const char* name : {"bottle_tip", "glass_orifice", "head_camera"})
+    EXPECT_TRUE(contains(frames, frame(name))) << name;
+  expectSubsetSuffices(
+      m,
+      factory<wbik::RelativePositionTask>(std::cref(m), "bottle_tip", p, "glass_orifice", p2,
+                                          "glass_orifice", Axes()),
+      randomConfigurations(m, 313));
+}
+
+TEST_F(FramesReadOnAsimo, OrientationTask) {
+  const wbik::Model& m = model();
+  expectSubsetSuffices(m, factory<wbik::OrientationTask>(std::cref(m), "bottle_tip", ""),
+                       randomConfigurations(m, 321));
+  const auto frames = expectSubsetSuffices(
+      m, factory<wbik::OrientationTask>(std::cref(m), "bottle_tip", "head_camera"),
+      randomConfigurations(m, 322));
+  EXPECT_TRUE(contains(frames, frame("head_camera")));
+}
+
+TEST_F(FramesReadOnAsimo, JointTaskReadsNoFrame) {
+  const wbik::Model& m = model();
+  const auto frames =
+      expectSubsetSuffices(m, factory<wbik::JointTask>(std::cref(m)), randomConfigurations(m, 331));
+  EXPECT_TRUE(frames.empty());
+  expectSubsetSuffices(
+      m, factory<wbik::JointTask>(std::cref(m), std::vector<std::string>{"head_pan", "l_elbow"}),
+      randomConfigurations(m, 332));
+}
+
+TEST_F(FramesReadOnAsimo, Attitude1DTaskWithAFrameAttachedReferenceAndTiltAxis) {
+  const wbik::Model& m = model();
+  const Eigen::Vector3d body_axis = Eigen::Vector3d(0.2, -0.3, 1.0).normalized();
+  wbik::Attitude1DOptions options;
+  options.initial_tilt_axis = wbik::FrameAxis{"head_camera", Eigen::Vector3d(1.0, 0.3, -0.2)};
+  const wbik::FrameAxis reference{"glass_orifice", Eigen::Vector3d(0.1, 0.0, 1.0)};
+  // Defaults (world reference, tilt axis on the task frame), then every frame argument.
+  expectSubsetSuffices(m,
+                       factory<wbik::Attitude1DTask>(std::cref(m), "bottle_tip", body_axis,
+                                                     wbik::FrameAxis{}, wbik::Attitude1DOptions{}),
+                       randomConfigurations(m, 341));
+  const auto frames = expectSubsetSuffices(
+      m, factory<wbik::Attitude1DTask>(std::cref(m), "bottle_tip", body_axis, reference, options),
+      randomConfigurations(m, 342));
+  for (const char* name : {"bottle_tip", "glass_orifice", "head_camera"})
+    EXPECT_TRUE(contains(frames, frame(name))) << name;
+
+  // Starting at a pole (phi = 0 and phi = pi), where the initial tilt axis is read, then walking
+  // through the pole zone with the held axis. The body axis is chosen at q0 to lie on +-e.
+  std::mt19937 rng(343);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::VectorXd q0 = wbik_test::randomConfiguration(m, rng);
+    const Eigen::Vector3d e_world =
+        frameRotation(m, q0, "glass_orifice") * reference.axis.normalized();
+    const double sign = trial % 2 == 0 ? 1.0 : -1.0;
+    const Eigen::Vector3d at_pole =
+        sign * (frameRotation(m, q0, "bottle_tip").transpose() * e_world);
+    const auto make = [&m, at_pole, reference, options]() -> std::unique_ptr<wbik::Task> {
+      auto task =
+          std::make_unique<wbik::Attitude1DTask>(m, "bottle_tip", at_pole, reference, options);
+      task->setReference(Eigen::VectorXd::Constant(1, 0.3));
+      return task;
+    };
+    {
+      // The start is indeed inside the pole zone.
+      auto probe = make();
+      wbik::Data data(m);
+      Eigen::MatrixXd J(2, m.nv());
+      wbik::forwardKinematics(m, data, q0);
+      probe->update(m, data, J);
+      ASSERT_EQ(static_cast<wbik::Attitude1DTask&>(*probe).poleWeight(), 1.0);
+    }
+    expectSubsetSuffices(m, make, walkFrom(q0, 344 + trial, 0.003));
+  }
+}
+
+TEST_F(FramesReadOnAsimo, Attitude2DTaskWithAFallbackAxis) {
+  const wbik::Model& m = model();
+  const Eigen::Vector3d body_axis = Eigen::Vector3d(0.0, 0.4, 1.0).normalized();
+  wbik::Attitude2DOptions options;
+  options.fallback_axis = wbik::FrameAxis{"head_camera", Eigen::Vector3d(0.3, 1.0, 0.1)};
+  std::mt19937 rng(351);
+  const auto make = [&m, body_axis](const wbik::Attitude2DOptions& o,
+                                    const Eigen::Vector3d& target) {
+    return [&m, body_axis, o, target]() -> std::unique_ptr<wbik::Task> {
+      auto task = std::make_unique<wbik::Attitude2DTask>(m, "bottle_tip", body_axis, o);
+      task->setReferenceAxis(target);
+      task->resetCommand();
+      return task;
+    };
+  };
+  expectSubsetSuffices(m, make(wbik::Attitude2DOptions{}, Eigen::Vector3d(1.0, 0.2, 0.4)),
+                       randomConfigurations(m, 352));
+  const auto frames = expectSubsetSuffices(m, make(options, Eigen::Vector3d(-0.3, 0.5, 0.8)),
+                                           randomConfigurations(m, 353));
+  for (const char* name : {"bottle_tip", "head_camera"})
+    EXPECT_TRUE(contains(frames, frame(name))) << name;
+
+  // At phi = pi, where the fallback axis is read: the target is the opposite of the body axis at
+  // q0.
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::VectorXd q0 = wbik_test::randomConfiguration(m, rng);
+    const Eigen::Vector3d opposite = -(frameRotation(m, q0, "bottle_tip") * body_axis);
+    const TaskFactory factory_at_pi = make(options, opposite);
+    {
+      auto probe = factory_at_pi();
+      wbik::Data data(m);
+      Eigen::MatrixXd J(2, m.nv());
+      wbik::forwardKinematics(m, data, q0);
+      probe->update(m, data, J);
+      ASSERT_EQ(static_cast<wbik::Attitude2DTask&>(*probe).alignment(),
+                wbik::AxisAlignment::Opposite);
+    }
+    expectSubsetSuffices(m, factory_at_pi, {q0});
+  }
+}
+
+// A task that does not override framesRead.
+class OpaqueTask : public wbik::Task {
+ public:
+  OpaqueTask() : wbik::Task("opaque", 1) {}
+  void update(const wbik::Model&, const wbik::Data&, Eigen::Ref<Eigen::MatrixXd> J) override {
+    J.setZero();
+  }
+  void error(Eigen::Ref<Eigen::VectorXd> e) const override { e.setZero(); }
+  bool referenceIsValid() const override { return true; }
+  void resetCommand() override {}
+};
+
+TEST_F(FramesReadOnAsimo, CenterOfMassAndTasksWithoutAListMayReadAnyFrame) {
+  const wbik::Model& m = model();
+  std::vector<int> frames;
+  EXPECT_FALSE(wbik::CenterOfMassTask(m).framesRead(frames));
+  EXPECT_FALSE(wbik::CenterOfMassTask(m, Axes::horizontal()).framesRead(frames));
+  EXPECT_FALSE(OpaqueTask().framesRead(frames));
+}
+
+/// Adds one task of every kind that declares its frames.
+void addTasksWithFrameLists(const wbik::Model& m, wbik::TaskSet& set) {
+  const Eigen::Vector3d p(0.01, 0.02, 0.03);
+  set.add<wbik::PositionTask>(m, "bottle_tip", p, "upper_body", Axes{Axis::X});
+  set.add<wbik::RelativePositionTask>(m, "bottle_tip", p, "glass_orifice", p, "r_forearm");
+  set.add<wbik::OrientationTask>(m, "glass_orifice", "l_forearm");
+  set.add<wbik::Attitude1DTask>(m, "bottle_tip", Eigen::Vector3d::UnitZ(),
+                                wbik::FrameAxis{"glass_orifice", Eigen::Vector3d::UnitZ()});
+  wbik::Attitude2DOptions options;
+  options.fallback_axis = wbik::FrameAxis{"r_upper_arm", Eigen::Vector3d::UnitX()};
+  set.add<wbik::Attitude2DTask>(m, "glass_orifice", Eigen::Vector3d::UnitZ(), options);
+  set.add<wbik::JointTask>(m);
+}
+
+TEST_F(FramesReadOnAsimo, TaskSetKnowsItsFramesUnlessOneTaskMayReadAny) {
+  const wbik::Model& m = model();
+  {
+    wbik::TaskSet set;
+    addTasksWithFrameLists(m, set);
+    std::vector<int> frames;
+    EXPECT_TRUE(set.framesRead(frames));
+    const std::set<int> unique(frames.begin(), frames.end());
+    for (const char* name :
+         {"bottle_tip", "glass_orifice", "upper_body", "r_forearm", "l_forearm", "r_upper_arm"})
+      EXPECT_TRUE(unique.count(frame(name))) << name;
+    EXPECT_FALSE(unique.count(frame("head_camera")));
+    // Every listed frame set together is enough for every task of the set.
+    const wbik::KinematicSubset subset(m, frames);
+    wbik::Data full(m), partial(m);
+    fillWithNaN(partial);
+    Eigen::MatrixXd J_full(set.maxDim(), m.nv()), J_subset(set.maxDim(), m.nv());
+    for (const Eigen::VectorXd& q : randomConfigurations(m, 361, 20)) {
+      wbik::forwardKinematics(m, full, q);
+      wbik::forwardKinematics(m, partial, q, subset);
+      set.update(m, full, J_full);
+      const Eigen::MatrixXd expected = J_full;
+      set.update(m, partial, J_subset);
+      ASSERT_TRUE(expected.allFinite());
+      EXPECT_EQ(J_subset, expected);
+    }
+  }
+  {
+    wbik::TaskSet set;
+    set.add<wbik::CenterOfMassTask>(m);
+    std::vector<int> frames;
+    EXPECT_FALSE(set.framesRead(frames));
+  }
+  {
+    wbik::TaskSet set;
+    addTasksWithFrameLists(m, set);
+    set.add<wbik::CenterOfMassTask>(m, Axes::horizontal());
+    std::vector<int> frames;
+    EXPECT_FALSE(set.framesRead(frames));
+  }
+  {
+    wbik::TaskSet set;
+    set.add<wbik::CenterOfMassTask>(m);
+    addTasksWithFrameLists(m, set);
+    std::vector<int> frames;
+    EXPECT_FALSE(set.framesRead(frames)) << "the position of the task in the set does not matter";
+  }
+  {
+    wbik::TaskSet empty;
+    std::vector<int> frames;
+    EXPECT_TRUE(empty.framesRead(frames));
+    EXPECT_TRUE(frames.empty());
+  }
+}
+
+TEST_F(FramesReadOnAsimo, SolverUpdatesOnlyTheJointsThePouringTasksRead) {
+  const wbik::Model& m = model();
+  const int bottle = frame("bottle_tip"), glass = frame("glass_orifice");
+  // The joints on the paths of the two frames, walked by hand.
+  std::set<int> on_paths;
+  for (int f : {bottle, glass})
+    for (int j = m.frame(f).parent_joint; j >= 0; j = m.parents()[static_cast<std::size_t>(j)])
+      on_paths.insert(j);
+  const wbik::JointLimitCost cost(m);
+  {
+    wbik::TaskSet set;
+    set.add<wbik::RelativePositionTask>(m, "bottle_tip", "glass_orifice");
+    set.add<wbik::Attitude1DTask>(m, "bottle_tip");
+    const wbik::Solver solver(m, set, &cost);
+    const std::vector<int>& joints = solver.kinematicSubset().joints();
+    EXPECT_FALSE(contains(joints, m.jointIndex("head_pan")));
+    EXPECT_FALSE(contains(joints, m.jointIndex("head_tilt")));
+    EXPECT_EQ(std::set<int>(joints.begin(), joints.end()), on_paths);
+    EXPECT_TRUE(contains(solver.kinematicSubset().frames(), bottle));
+    EXPECT_TRUE(contains(solver.kinematicSubset().frames(), glass));
+    EXPECT_LT(static_cast<int>(joints.size()), m.numJoints());
+  }
+  {
+    wbik::TaskSet set;
+    set.add<wbik::RelativePositionTask>(m, "bottle_tip", "glass_orifice");
+    set.add<wbik::Attitude1DTask>(m, "bottle_tip");
+    set.add<wbik::CenterOfMassTask>(m, Axes::horizontal());
+    const wbik::Solver solver(m, set, &cost);
+    std::vector<int> all_joints, all_frames;
+    for (int j = 0; j < m.numJoints(); ++j)
+      all_joints.push_back(j);
+    for (int f = 0; f < m.numFrames(); ++f)
+      all_frames.push_back(f);
+    EXPECT_EQ(solver.kinematicSubset().joints(), all_joints);
+    EXPECT_EQ(solver.kinematicSubset().frames(), all_frames);
+  }
 }
 
 }  // namespace

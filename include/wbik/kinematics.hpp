@@ -203,11 +203,12 @@ inline void forwardKinematics(const Model& model, Data& data,
     detail::updateFrame(model, data, f);
 }
 
-/// World-frame translational Jacobian (3 x nv) of the point `point` given in frame `frame`'s
-/// coordinates and fixed to it. Writes every column: zero off the frame's path to the root.
-inline void pointJacobian(const Model& model, const Data& data, int frame,
-                          const Eigen::Vector3d& point, Eigen::Ref<Eigen::Matrix3Xd> J) {
-  J.setZero();
+/// J += scale * (world-frame translational Jacobian of the point `point`, given in frame
+/// `frame`'s coordinates and fixed to it). Touches only the columns on the frame's path to the
+/// root, so that differences of Jacobians (relative positions) need no temporaries.
+inline void addPointJacobian(const Model& model, const Data& data, int frame,
+                             const Eigen::Vector3d& point, double scale,
+                             Eigen::Ref<Eigen::Matrix3Xd> J) {
   const std::size_t f = static_cast<std::size_t>(frame);
   const Eigen::Vector3d p = data.frame_pose[f] * point;
   const auto& parents = model.parents();
@@ -217,11 +218,40 @@ inline void pointJacobian(const Model& model, const Data& data, int frame,
   for (int j = model.frames()[f].parent_joint; j >= 0; j = parents[static_cast<std::size_t>(j)]) {
     const std::size_t u = static_cast<std::size_t>(j);
     const Eigen::Vector3d& a = data.joint_axis[u];
+    const double s = scale * multipliers[u];
     if (types[u] == ElementaryJointType::Revolute) {
-      J.col(dofs[u]) += multipliers[u] * a.cross(p - data.joint_pose[u].translation());
+      J.col(dofs[u]) += s * a.cross(p - data.joint_pose[u].translation());
     } else {
-      J.col(dofs[u]) += multipliers[u] * a;
+      J.col(dofs[u]) += s * a;
     }
+  }
+}
+
+/// World-frame translational Jacobian (3 x nv) of the point `point` given in frame `frame`'s
+/// coordinates and fixed to it. Writes every column: zero off the frame's path to the root.
+inline void pointJacobian(const Model& model, const Data& data, int frame,
+                          const Eigen::Vector3d& point, Eigen::Ref<Eigen::Matrix3Xd> J) {
+  J.setZero();
+  addPointJacobian(model, data, frame, point, 1.0, J);
+}
+
+/// rows += scale * D * J_R(frame), J_R the world-frame rotational Jacobian: the angular
+/// velocity of `frame` projected on the R world directions in the rows of D, accumulated into
+/// `rows` (R x nv) on the columns of the frame's path only. Tasks whose rows are components of
+/// an angular velocity (the attitude tasks) write their Jacobian with it directly.
+template <int R>
+inline void addProjectedRotationJacobian(const Model& model, const Data& data, int frame,
+                                         const Eigen::Matrix<double, R, 3>& D, double scale,
+                                         Eigen::Ref<Eigen::MatrixXd> rows) {
+  const auto& parents = model.parents();
+  const auto& dofs = model.jointDofs();
+  const auto& multipliers = model.mimicMultipliers();
+  const auto& types = model.jointTypes();
+  for (int j = model.frames()[static_cast<std::size_t>(frame)].parent_joint; j >= 0;
+       j = parents[static_cast<std::size_t>(j)]) {
+    const std::size_t u = static_cast<std::size_t>(j);
+    if (types[u] == ElementaryJointType::Revolute)
+      rows.col(dofs[u]) += (scale * multipliers[u]) * (D * data.joint_axis[u]);
   }
 }
 

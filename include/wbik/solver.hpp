@@ -113,6 +113,7 @@ class Solver {
     active_columns_.reserve(static_cast<std::size_t>(nv));
     held_columns_.reserve(static_cast<std::size_t>(nv));
     active_weight_.setZero(nv);
+    inverse_velocity_limit_ = model.velocityLimits().cwiseInverse();  // 0 for an infinite limit
     clamp_lower_.setZero(nv);
     clamp_upper_.setZero(nv);
     root_weight_.setZero(nv);
@@ -422,13 +423,12 @@ class Solver {
 
   // Scales the solver's share of qdot uniformly (keeping its direction) into the velocity limits.
   bool clampVelocity(Eigen::VectorXd& qdot) const {
-    double scale = 1.0;
-    const Eigen::VectorXd& limit = model_.velocityLimits();
-    for (Eigen::Index i = 0; i < qdot.size(); ++i) {
-      const double own = qdot[i] - held_velocity_[i];
-      if (std::abs(own) > limit[i]) scale = std::min(scale, limit[i] / std::abs(own));
-    }
-    if (scale >= 1.0) return false;
+    // The largest |own velocity| / limit, without a branch or a division per coordinate.
+    double ratio = 0.0;
+    for (Eigen::Index i = 0; i < qdot.size(); ++i)
+      ratio = std::max(ratio, std::abs(qdot[i] - held_velocity_[i]) * inverse_velocity_limit_[i]);
+    if (!(ratio > 1.0)) return false;
+    const double scale = 1.0 / ratio;
     for (Eigen::Index i = 0; i < qdot.size(); ++i)
       qdot[i] = held_velocity_[i] + scale * (qdot[i] - held_velocity_[i]);
     return true;
@@ -487,6 +487,7 @@ class Solver {
   std::vector<bool> held_out_;
   std::vector<int> active_columns_, held_columns_;
   Eigen::VectorXd active_weight_, root_weight_, clamp_lower_, clamp_upper_;
+  Eigen::VectorXd inverse_velocity_limit_;
   Eigen::MatrixXd jacobian_, scaled_;
   // capacity^2 entries each; the first m^2 hold the packed m x m matrices of the current step.
   Eigen::VectorXd system_, factor_, inverse_factor_, inverse_diagonal_;

@@ -100,8 +100,9 @@ inline void gramLower(int m, const double* bt, Eigen::Index stride, Eigen::Index
 
 /// A + lambda2 I = L D L^T, L unit lower in F (strict lower part), D^-1 in inverse_diagonal.
 /// Right-looking: no square roots, and the updates of a column are independent of each other.
-/// False when not positive definite (a pivot at or below 1e-14 (1 + |A_kk|)). `column` needs m
-/// entries.
+/// False when not positive definite up to rounding (a pivot at or below 1e-14 (1 + |A_kk|));
+/// a singular A may pass with a pivot of rounding size, which the eigenvalue bounds then show.
+/// `column` needs m entries.
 inline bool factorLdlt(int m, const double* A, double lambda2, double* F, double* inverse_diagonal,
                        double* column) {
   for (int i = 0; i < m; ++i) {

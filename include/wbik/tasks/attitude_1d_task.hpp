@@ -134,7 +134,6 @@ class Attitude1DTask : public VectorTask {
   double weight_ = 1.0;
   double in_plane_angle_ = 0.0;
   double out_of_plane_angle_ = 0.0;
-  Eigen::Matrix3Xd rotation_jacobian_, reference_rotation_jacobian_;
 };
 
 inline Attitude1DTask::Attitude1DTask(const Model& model, std::string_view frame,
@@ -146,9 +145,7 @@ inline Attitude1DTask::Attitude1DTask(const Model& model, std::string_view frame
       body_axis_(attitude_detail::unitOrThrow(body_axis, "task '" + name() + "': the body axis")),
       reference_direction_(attitude_detail::resolve(
           model, reference_direction, "task '" + name() + "': the reference direction")),
-      options_(options),
-      rotation_jacobian_(Eigen::Matrix3Xd::Zero(3, model.nv())),
-      reference_rotation_jacobian_(Eigen::Matrix3Xd::Zero(3, model.nv())) {
+      options_(options) {
   const std::string prefix = "task '" + name() + "': ";
   if (reference_direction_.frame == frame_)
     throw std::invalid_argument(prefix +
@@ -176,13 +173,6 @@ inline void Attitude1DTask::update(const Model& model, const Data& data,
   direction_.noalias() = R_ref * reference_direction_.axis;
   const Eigen::Vector3d& a = current_axis_;
   const Eigen::Vector3d& e = direction_;
-
-  // Only the rotation of the body relative to e's frame changes phi, psi and chi.
-  rotationJacobian(model, data, frame_, rotation_jacobian_);
-  if (reference_direction_.frame >= 0) {
-    rotationJacobian(model, data, reference_direction_.frame, reference_rotation_jacobian_);
-    rotation_jacobian_ -= reference_rotation_jacobian_;
-  }
 
   const Eigen::Vector3d e_cross_a = e.cross(a);
   const double sine = e_cross_a.norm();
@@ -237,8 +227,15 @@ inline void Attitude1DTask::update(const Model& model, const Data& data,
     row0_axis += w * psi_axis;
   }
   tilt_axis_ = row0_axis.normalized();
-  jacobian.row(0).noalias() = row0_axis.transpose() * rotation_jacobian_;
-  jacobian.row(1).noalias() = chi_axis.transpose() * rotation_jacobian_;
+  // Only the rotation of the body relative to e's frame changes phi, psi and chi: the rows are
+  // the two axes applied to J_R(frame) - J_R(e's frame).
+  Eigen::Matrix<double, 2, 3> axes;
+  axes.row(0) = row0_axis.transpose();
+  axes.row(1) = chi_axis.transpose();
+  jacobian.setZero();
+  addProjectedRotationJacobian(model, data, frame_, axes, 1.0, jacobian);
+  if (reference_direction_.frame >= 0)
+    addProjectedRotationJacobian(model, data, reference_direction_.frame, axes, -1.0, jacobian);
 }
 
 inline void Attitude1DTask::error(Eigen::Ref<Eigen::VectorXd> error) const {

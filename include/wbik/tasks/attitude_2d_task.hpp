@@ -77,7 +77,6 @@ class Attitude2DTask : public AxisTask {
   attitude_detail::ResolvedAxis fallback_;
   double angle_ = 0.0;
   AxisAlignment alignment_ = AxisAlignment::Aligned;
-  Eigen::Matrix3Xd rotation_jacobian_;
 };
 
 inline Attitude2DTask::Attitude2DTask(const Model& model, std::string_view frame,
@@ -86,8 +85,7 @@ inline Attitude2DTask::Attitude2DTask(const Model& model, std::string_view frame
     : AxisTask("attitude_2d(" + std::string(frame) + ")"),
       frame_(model.frameIndex(frame)),
       body_axis_(attitude_detail::unitOrThrow(body_axis, "task '" + name() + "': the body axis")),
-      options_(options),
-      rotation_jacobian_(Eigen::Matrix3Xd::Zero(3, model.nv())) {
+      options_(options) {
   if (!(options.singular_angle >= 0.0 && options.singular_angle <= 0.1))
     throw std::invalid_argument("task '" + name() + "': singular_angle must be in [0, 0.1] rad");
   if (options.fallback_axis) {
@@ -125,9 +123,9 @@ inline void Attitude2DTask::update(const Model& model, const Data& data,
   aux_.row(2) = a.transpose();
 
   // Eq. 8: rows x and y of A_aux-I J_R.
-  rotationJacobian(model, data, frame_, rotation_jacobian_);
-  jacobian.row(0).noalias() = aux_.row(0) * rotation_jacobian_;
-  jacobian.row(1).noalias() = aux_.row(1) * rotation_jacobian_;
+  const Eigen::Matrix<double, 2, 3> rows = aux_.topRows<2>();
+  jacobian.setZero();
+  addProjectedRotationJacobian(model, data, frame_, rows, 1.0, jacobian);
 }
 
 inline void Attitude2DTask::error(Eigen::Ref<Eigen::VectorXd> error) const {

@@ -86,6 +86,15 @@ inline RelativePositionTask::RelativePositionTask(const Model& model, std::strin
 inline void RelativePositionTask::update(const Model& model, const Data& data,
                                          Eigen::Ref<Eigen::MatrixXd> jacobian) {
   Eigen::Vector3d d = framePoint(data, frame_b_, point_b_) - framePoint(data, frame_g_, point_g_);
+  if (projection_frame_ < 0 && axes_ == Axes::all()) {
+    // World coordinates, all axes: eq. 6 accumulated straight into the task's rows.
+    value_ = d;
+    auto J = jacobian.topRows<3>();
+    J.setZero();
+    addPointJacobian(model, data, frame_b_, point_b_, 1.0, J);
+    addPointJacobian(model, data, frame_g_, point_g_, -1.0, J);
+    return;
+  }
   pointJacobian(model, data, frame_b_, point_b_, jacobian_b_);
   pointJacobian(model, data, frame_g_, point_g_, jacobian_g_);
   jacobian_b_ -= jacobian_g_;  // eq. 6: J_b - J_g
