@@ -387,6 +387,18 @@ Model ModelBuilder::build() const {
            number(m.lower_[i]) + ", " + number(m.upper_[i]) + "]");
     m.zero_points_[i] = q0;
   }
+  for (std::size_t j = 0; j < m.parents_.size(); ++j) {
+    JointShortcut shortcut;
+    const Eigen::Vector3d& a = m.axes_[j];
+    for (int k = 0; k < 3; ++k)
+      if (a[(k + 1) % 3] == 0.0 && a[(k + 2) % 3] == 0.0 && std::abs(a[k]) == 1.0) {
+        shortcut.axis_index = k;
+        shortcut.negative_axis = a[k] < 0.0;
+      }
+    shortcut.identity_rotation = m.placements_[j].linear() == Eigen::Matrix3d::Identity();
+    shortcut.zero_offset = m.placements_[j].translation() == Eigen::Vector3d::Zero();
+    m.joint_shortcuts_.push_back(shortcut);
+  }
   return m;
 }
 

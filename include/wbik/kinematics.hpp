@@ -107,9 +107,36 @@ inline void updateJoint(const Model& model, Data& data, int j) {
   const std::size_t u = static_cast<std::size_t>(j);
   const Eigen::Isometry3d& placement = model.placements()[u];
   const Eigen::Vector3d& axis = model.axes()[u];
-  const double qj = data.joint_position[j];
+  const JointShortcut& shortcut = model.jointShortcuts()[u];
+  const bool revolute = model.jointTypes()[u] == ElementaryJointType::Revolute;
   Eigen::Isometry3d& pose = data.joint_pose[u];
+  Eigen::Vector3d& world_axis = data.joint_axis[u];
   const int p = model.parents()[u];
+  const int k = shortcut.axis_index;
+  if (p >= 0 && shortcut.identity_rotation && k >= 0) {
+    // The common URDF case: the parent's rotation, turned about one of its own axes. The
+    // columns are written once, straight from the parent's.
+    const Eigen::Isometry3d& parent = data.joint_pose[static_cast<std::size_t>(p)];
+    const auto P = parent.linear();
+    if (shortcut.zero_offset)
+      pose.translation() = parent.translation();
+    else
+      pose.translation().noalias() = P * placement.translation() + parent.translation();
+    world_axis = shortcut.negative_axis ? Eigen::Vector3d(-P.col(k)) : Eigen::Vector3d(P.col(k));
+    auto R = pose.linear();
+    if (revolute) {
+      const double c = data.joint_cos[j];
+      const double sine = shortcut.negative_axis ? -data.joint_sin[j] : data.joint_sin[j];
+      const int i = k == 2 ? 0 : k + 1, l = k == 0 ? 2 : k - 1;
+      R.col(k) = P.col(k);
+      R.col(i) = c * P.col(i) + sine * P.col(l);
+      R.col(l) = c * P.col(l) - sine * P.col(i);
+    } else {
+      R = P;
+      pose.translation() += data.joint_position[j] * world_axis;
+    }
+    return;
+  }
   if (p < 0) {
     pose.linear() = placement.linear();
     pose.translation() = placement.translation();
@@ -117,12 +144,12 @@ inline void updateJoint(const Model& model, Data& data, int j) {
     composeRigid(data.joint_pose[static_cast<std::size_t>(p)], placement, pose);
   }
   // The joint axis is invariant under its own rotation, so it is read before the motion.
-  data.joint_axis[u].noalias() = pose.linear() * axis;
-  if (model.jointTypes()[u] == ElementaryJointType::Revolute) {
+  world_axis.noalias() = pose.linear() * axis;
+  if (revolute) {
     auto R = pose.linear();
     rotateAboutOwnAxis(R, axis, data.joint_sin[j], data.joint_cos[j]);
   } else {
-    pose.translation() += qj * data.joint_axis[u];
+    pose.translation() += data.joint_position[j] * world_axis;
   }
 }
 

@@ -18,6 +18,15 @@ enum class ElementaryJointType { Revolute, Prismatic };
 /// What a frame stands for: a URDF link (with its inertial data) or a user-defined point.
 enum class FrameType { Body, Operational };
 
+/// What forward kinematics may skip for one elementary joint, read off its placement and axis
+/// once when the model is built. Exact tests: every shortcut gives the full computation's result.
+struct JointShortcut {
+  int axis_index = -1;             // k when the axis is exactly +e_k or -e_k, else -1
+  bool negative_axis = false;      // the axis is -e_k
+  bool identity_rotation = false;  // the placement's rotation is exactly the identity
+  bool zero_offset = false;        // the placement's translation is exactly zero
+};
+
 struct Frame {
   std::string name;
   int parent_joint = -1;  // elementary joint it moves with; -1: world
@@ -49,6 +58,7 @@ class Model {
   const std::vector<double>& mimicMultipliers() const { return mimic_multipliers_; }
   const std::vector<double>& mimicOffsets() const { return mimic_offsets_; }
   const std::vector<std::string>& jointNames() const { return joint_names_; }
+  const std::vector<JointShortcut>& jointShortcuts() const { return joint_shortcuts_; }
 
   // Per coordinate (size nq).
   const std::vector<std::string>& dofNames() const { return dof_names_; }
@@ -90,6 +100,7 @@ class Model {
   std::vector<double> mimic_multipliers_;
   std::vector<double> mimic_offsets_;
   std::vector<std::string> joint_names_;
+  std::vector<JointShortcut> joint_shortcuts_;
   std::vector<std::string> dof_names_;
   Eigen::VectorXd lower_, upper_, velocity_limits_, zero_points_;
   std::vector<bool> bounded_;

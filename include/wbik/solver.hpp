@@ -340,11 +340,14 @@ class Solver {
   // A = B B^T is a set of contiguous dot products and J^T y one matrix-vector product.
   void packScaledJacobian(int m) {
     const Eigen::Index na = root_weight_.size();
-    for (Eigen::Index k = 0; k < na; ++k) {
-      const int c = active_columns_[static_cast<std::size_t>(k)];
-      const double r = root_weight_[k];
-      for (int i = 0; i < m; ++i)
-        scaled_(k, i) = r * jacobian_(i, c);
+    const int* columns = active_columns_.data();
+    const double* root = root_weight_.data();
+    const double* J = jacobian_.data();
+    const Eigen::Index stride = jacobian_.outerStride();
+    for (int i = 0; i < m; ++i) {
+      double* out = scaled_.col(i).data();  // written contiguously, read with a stride
+      for (Eigen::Index k = 0; k < na; ++k)
+        out[k] = root[k] * J[i + columns[k] * stride];
     }
   }
 
@@ -447,13 +450,16 @@ class Solver {
 
   // W^-1 g (zero on held-out coordinates) and J W^-1 g = B (W^-1/2 g), used by eq. 9 and eq. 2.
   void weightGradient(int m, const Eigen::Ref<const Eigen::VectorXd>& gradient) {
-    weighted_gradient_ = active_weight_.cwiseProduct(gradient);
+    const Eigen::Index nv = gradient.size();
+    for (Eigen::Index c = 0; c < nv; ++c)
+      weighted_gradient_[c] = active_weight_[c] * gradient[c];
     const Eigen::Index na = root_weight_.size();
     for (Eigen::Index k = 0; k < na; ++k)
       root_gradient_[k] = root_weight_[k] * gradient[active_columns_[static_cast<std::size_t>(k)]];
-    if (m > 0)
-      weighted_task_gradient_.head(m).noalias() =
-          scaled_.topLeftCorner(na, m).transpose() * root_gradient_.head(na);
+    // Row i of B = J W^-1/2 is column i of scaled_: (J W^-1 g)_i = B_i . (W^-1/2 g).
+    for (int i = 0; i < m; ++i)
+      weighted_task_gradient_[i] =
+          detail::dotProduct(scaled_.col(i).data(), root_gradient_.data(), na);
   }
 
   // qdot = W^-1 J^T y - alpha W^-1 g, y = A^-1 (xdot + alpha J W^-1 g): eq. 2-3 without forming
@@ -464,10 +470,16 @@ class Solver {
     if (alpha > 0.0) xdot.head(m) += alpha * weighted_task_gradient_.head(m);
     solveInPlace(m, xdot.data());
     const Eigen::Index na = root_weight_.size();
-    if (m > 0) {
-      work_nv_.head(na).noalias() = scaled_.topLeftCorner(na, m) * xdot.head(m);
-    } else {
-      work_nv_.head(na).setZero();
+    // B^T y as a sum of the columns of scaled_, each a contiguous axpy.
+    double* work = work_nv_.data();
+    const double y0 = m > 0 ? xdot[0] : 0.0;
+    for (Eigen::Index k = 0; k < na; ++k)
+      work[k] = m > 0 ? y0 * scaled_(k, 0) : 0.0;
+    for (int i = 1; i < m; ++i) {
+      const double yi = xdot[i];
+      const double* column = scaled_.col(i).data();
+      for (Eigen::Index k = 0; k < na; ++k)
+        work[k] += yi * column[k];
     }
     for (int c : held_columns_)
       qdot[c] = 0.0;

@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "wbik/detail/sincos.hpp"
+
 namespace wbik {
 namespace unit_sphere {
 
@@ -19,7 +21,8 @@ inline double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 /// Rotation of `v` about the unit `axis` by `angle` (Rodrigues' formula).
 inline Eigen::Vector3d rotateAbout(const Eigen::Vector3d& axis, double angle,
                                    const Eigen::Vector3d& v) {
-  const double c = std::cos(angle), s = std::sin(angle);
+  double s = 0.0, c = 1.0;
+  detail::sinCosScalar(angle, s, c);
   return c * v + s * axis.cross(v) + ((1.0 - c) * axis.dot(v)) * axis;
 }
 
@@ -35,7 +38,9 @@ inline Eigen::Vector3d anyPerpendicular(const Eigen::Vector3d& u) {
 inline Eigen::Vector3d greatCircleStep(const Eigen::Vector3d& a, const Eigen::Vector3d& step) {
   const double angle = step.norm();
   if (angle == 0.0) return a;
-  return (std::cos(angle) * a + (std::sin(angle) / angle) * step).normalized();
+  double s = 0.0, c = 1.0;
+  detail::sinCosScalar(angle, s, c);
+  return (c * a + (s / angle) * step).normalized();
 }
 
 /// `v` turned by the smallest rotation that takes the unit `from` to the unit `to`: about

@@ -232,7 +232,7 @@ inline void Attitude1DTask::update(const Model& model, const Data& data,
   Eigen::Matrix<double, 2, 3> axes;
   axes.row(0) = row0_axis.transpose();
   axes.row(1) = chi_axis.transpose();
-  jacobian.setZero();
+  jacobian.topRows<2>().setZero();  // fixed rows: two stores per column, no memset call
   addProjectedRotationJacobian(model, data, frame_, axes, 1.0, jacobian);
   if (reference_direction_.frame >= 0)
     addProjectedRotationJacobian(model, data, reference_direction_.frame, axes, -1.0, jacobian);

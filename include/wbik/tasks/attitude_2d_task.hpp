@@ -61,7 +61,7 @@ class Attitude2DTask : public AxisTask {
   int frame() const { return frame_; }
   const Eigen::Vector3d& bodyAxis() const { return body_axis_; }
   /// phi of the last update(), in [0, pi].
-  double angle() const { return angle_; }
+  double angle() const { return std::atan2(sine_, cosine_); }
   AxisAlignment alignment() const { return alignment_; }
   const Attitude2DOptions& options() const { return options_; }
 
@@ -75,7 +75,9 @@ class Attitude2DTask : public AxisTask {
   Attitude2DOptions options_;
   bool has_fallback_ = false;
   attitude_detail::ResolvedAxis fallback_;
-  double angle_ = 0.0;
+  // |a x a_cmd| and a . a_cmd at the last update(); the angle is needed only on request.
+  double sine_ = 0.0, cosine_ = 1.0;
+  double singular_sine_ = 0.0;  // sin(options_.singular_angle)
   AxisAlignment alignment_ = AxisAlignment::Aligned;
 };
 
@@ -88,6 +90,7 @@ inline Attitude2DTask::Attitude2DTask(const Model& model, std::string_view frame
       options_(options) {
   if (!(options.singular_angle >= 0.0 && options.singular_angle <= 0.1))
     throw std::invalid_argument("task '" + name() + "': singular_angle must be in [0, 0.1] rad");
+  singular_sine_ = std::sin(options.singular_angle);
   if (options.fallback_axis) {
     fallback_ = attitude_detail::resolve(model, *options.fallback_axis,
                                          "task '" + name() + "': the fallback axis");
@@ -103,12 +106,15 @@ inline void Attitude2DTask::update(const Model& model, const Data& data,
   const Eigen::Vector3d& a = current_;
 
   const Eigen::Vector3d cross = a.cross(command_);
-  angle_ = std::atan2(cross.norm(), a.dot(command_));
+  sine_ = cross.norm();
+  cosine_ = a.dot(command_);
   Eigen::Vector3d y;
-  if (angle_ > options_.singular_angle && angle_ < kPi - options_.singular_angle) {
+  // The angle lies in (singular_angle, pi - singular_angle) exactly when its sine exceeds
+  // sin(singular_angle) (singular_angle <= 0.1 < pi / 2): no atan2 needed to classify.
+  if (sine_ > singular_sine_) {
     alignment_ = AxisAlignment::Regular;
-    y = cross.normalized();
-  } else if (isAligned(angle_)) {
+    y = cross / sine_;
+  } else if (cosine_ > 0.0) {
     // The paper sets phi_dot to zero here; the frame only has to stay well defined and smooth.
     alignment_ = AxisAlignment::Aligned;
     y = attitude_detail::continuedPerpendicular(previous_y, previous_z, a);
@@ -124,7 +130,7 @@ inline void Attitude2DTask::update(const Model& model, const Data& data,
 
   // Eq. 8: rows x and y of A_aux-I J_R.
   const Eigen::Matrix<double, 2, 3> rows = aux_.topRows<2>();
-  jacobian.setZero();
+  jacobian.topRows<2>().setZero();  // fixed rows: two stores per column, no memset call
   addProjectedRotationJacobian(model, data, frame_, rows, 1.0, jacobian);
 }
 
