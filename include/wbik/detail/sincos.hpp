@@ -1,9 +1,9 @@
 #pragma once
 // Sine and cosine of many angles at once, for forward kinematics: one call per step for every
 // joint instead of one libm call per joint. Cody-Waite reduction by pi/2 in three parts, then
-// the Taylor series of sin and cos on [-pi/4, pi/4] (truncation below 1e-19), two angles per
-// SSE2 register where available. Within a few units in the last place of std::sin / std::cos;
-// angles beyond 1e5 rad and non-finite ones go to std::sin / std::cos.
+// the Taylor series of sin and cos on [-pi/4, pi/4] to degree 15 and 16 (truncation below
+// 5e-17), two angles per SSE2 register where available. Within two units in the last place of
+// std::sin / std::cos; angles beyond 1e5 rad and non-finite ones go to std::sin / std::cos.
 
 #include <cmath>
 #include <cstdint>
@@ -29,7 +29,7 @@ constexpr double kS3 = -1.0 / 6.0, kS5 = 1.0 / 120.0, kS7 = -1.0 / 5040.0, kS9 =
                  kS17 = 1.0 / 355687428096000.0;
 constexpr double kC2 = -0.5, kC4 = 1.0 / 24.0, kC6 = -1.0 / 720.0, kC8 = 1.0 / 40320.0,
                  kC10 = -1.0 / 3628800.0, kC12 = 1.0 / 479001600.0, kC14 = -1.0 / 87178291200.0,
-                 kC16 = 1.0 / 20922789888000.0, kC18 = -1.0 / 6402373705728000.0;
+                 kC16 = 1.0 / 20922789888000.0;
 }  // namespace sincos_constants
 
 /// sin and cos of one angle, with exactly the operations of the vector path below.
@@ -43,12 +43,9 @@ inline void sinCosScalar(double x, double& s, double& c) {
   const double kd = std::nearbyint(x * kTwoOverPi);
   const double r = ((x - kd * kPio2a) - kd * kPio2b) - kd * kPio2c;
   const double z = r * r;
-  const double ps =
-      kS3 + z * (kS5 + z * (kS7 + z * (kS9 + z * (kS11 + z * (kS13 + z * (kS15 + z * kS17))))));
+  const double ps = kS3 + z * (kS5 + z * (kS7 + z * (kS9 + z * (kS11 + z * (kS13 + z * kS15)))));
   const double pc =
-      kC2 +
-      z * (kC4 +
-           z * (kC6 + z * (kC8 + z * (kC10 + z * (kC12 + z * (kC14 + z * (kC16 + z * kC18)))))));
+      kC2 + z * (kC4 + z * (kC6 + z * (kC8 + z * (kC10 + z * (kC12 + z * (kC14 + z * kC16))))));
   const double sr = r + r * (z * ps);
   const double cr = 1.0 + z * pc;
   const int quadrant = static_cast<int>(static_cast<std::int64_t>(kd) & 3);
@@ -95,11 +92,11 @@ inline void sinCos(const double* x, double* s, double* c, int n) {
     auto step = [&z](__m128d p, double coefficient) {
       return _mm_add_pd(_mm_set1_pd(coefficient), _mm_mul_pd(z, p));
     };
-    __m128d ps = _mm_set1_pd(kS17);
-    ps = step(ps, kS15), ps = step(ps, kS13), ps = step(ps, kS11), ps = step(ps, kS9);
+    __m128d ps = _mm_set1_pd(kS15);
+    ps = step(ps, kS13), ps = step(ps, kS11), ps = step(ps, kS9);
     ps = step(ps, kS7), ps = step(ps, kS5), ps = step(ps, kS3);
-    __m128d pc = _mm_set1_pd(kC18);
-    pc = step(pc, kC16), pc = step(pc, kC14), pc = step(pc, kC12), pc = step(pc, kC10);
+    __m128d pc = _mm_set1_pd(kC16);
+    pc = step(pc, kC14), pc = step(pc, kC12), pc = step(pc, kC10);
     pc = step(pc, kC8), pc = step(pc, kC6), pc = step(pc, kC4), pc = step(pc, kC2);
     const __m128d sr = _mm_add_pd(r, _mm_mul_pd(r, _mm_mul_pd(z, ps)));
     const __m128d cr = _mm_add_pd(_mm_set1_pd(1.0), _mm_mul_pd(z, pc));
