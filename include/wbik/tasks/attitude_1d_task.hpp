@@ -212,21 +212,26 @@ inline void Attitude1DTask::update(const Model& model, const Data& data,
     in_plane_angle_ = phi;
     out_of_plane_angle_ = 0.0;
   }
-  const Eigen::Vector3d a_cross_h = a.cross(h);
-  const double cos_chi = a_cross_h.norm();
-  // d chi/dt = (a x h) . omega / cos chi; where w = 0, h is orthogonal to a and cos chi = 1.
-  const Eigen::Vector3d chi_axis = cos_chi > 1e-12 ? Eigen::Vector3d(a_cross_h / cos_chi) : u;
-
-  Eigen::Vector3d row0_axis = Eigen::Vector3d::Zero();
-  if (w < 1.0) row0_axis += (1.0 - w) * tilt;  // eq. 7: d phi/dt = h_reg . omega
-  if (w > 0.0) {
+  Eigen::Vector3d chi_axis, row0_axis;
+  if (w == 0.0) {
+    // Away from the poles h is the unit tilt axis, orthogonal to the unit a: a x h is already
+    // unit (cos chi = 1) and row 0 is eq. 7, d phi/dt = h_reg . omega.
+    chi_axis = a.cross(h);
+    row0_axis = tilt;
+    tilt_axis_ = tilt;
+  } else {
+    const Eigen::Vector3d a_cross_h = a.cross(h);
+    const double cos_chi = a_cross_h.norm();
+    // d chi/dt = (a x h) . omega / cos chi.
+    chi_axis = cos_chi > 1e-12 ? Eigen::Vector3d(a_cross_h / cos_chi) : u;
     // d psi/dt = (a x (along_e u - along_u e)) . omega / (along_e^2 + along_u^2); the
     // denominator is cos^2 chi >= cos^2(outer_zone) here.
     const Eigen::Vector3d psi_axis =
         a.cross(along_e * u - along_u * e) / (along_e * along_e + along_u * along_u);
-    row0_axis += w * psi_axis;
+    row0_axis = w * psi_axis;
+    if (w < 1.0) row0_axis += (1.0 - w) * tilt;  // eq. 7: d phi/dt = h_reg . omega
+    tilt_axis_ = row0_axis.normalized();
   }
-  tilt_axis_ = row0_axis.normalized();
   // Only the rotation of the body relative to e's frame changes phi, psi and chi: the rows are
   // the two axes applied to J_R(frame) - J_R(e's frame).
   Eigen::Matrix<double, 2, 3> axes;
