@@ -278,7 +278,7 @@ inline void addProjectedRotationJacobian(const Model& model, const Data& data, i
        j = parents[static_cast<std::size_t>(j)]) {
     const std::size_t u = static_cast<std::size_t>(j);
     if (types[u] == ElementaryJointType::Revolute)
-      rows.col(dofs[u]) += (scale * multipliers[u]) * (D * data.joint_axis[u]);
+      rows.template block<R, 1>(0, dofs[u]) += (scale * multipliers[u]) * (D * data.joint_axis[u]);
   }
 }
 
