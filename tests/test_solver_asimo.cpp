@@ -2,15 +2,22 @@
 // and attitude, while the held-out coordinates stay exactly where the caller put them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <memory>
 #include <random>
 
 #include "support/test_support.hpp"
+#include "wbik/intervals/box_interval.hpp"
+#include "wbik/intervals/cone_interval.hpp"
 #include "wbik/joint_limit_cost.hpp"
 #include "wbik/kinematics.hpp"
+#include "wbik/random_configuration.hpp"
 #include "wbik/solver.hpp"
+#include "wbik/tasks/attitude_1d_task.hpp"
 #include "wbik/tasks/attitude_2d_task.hpp"
 #include "wbik/tasks/orientation_task.hpp"
 #include "wbik/tasks/position_task.hpp"
+#include "wbik/tasks/relative_position_task.hpp"
 
 namespace {
 
@@ -64,6 +71,74 @@ TEST(SolverOnAsimo, ReachesPositionAndAttitudeTargetsFromRandomStarts) {
     for (const std::string& name : held)
       EXPECT_EQ(q[model.dofIndex(name)], start[model.dofIndex(name)]) << name;
   }
+}
+
+// A task that reads nothing and contributes no rows, but keeps the default Task::framesRead
+// ("any frame"), so that a solver built with it runs full forward kinematics every step.
+class AnyFrameTask : public wbik::Task {
+ public:
+  AnyFrameTask() : Task("any_frame", 1) { setActive(false); }
+  void update(const wbik::Model&, const wbik::Data&, Eigen::Ref<Eigen::MatrixXd> J) override {
+    J.setZero();
+  }
+  void error(Eigen::Ref<Eigen::VectorXd> e) const override { e.setZero(); }
+  bool referenceIsValid() const override { return true; }
+  void resetCommand() override {}
+};
+
+// The pouring tasks with both intervals, stepped in closed loop once with the kinematic subset
+// the tasks declare and once with full forward kinematics: the same q, bit for bit, every step.
+TEST(SolverOnAsimo, KinematicSubsetGivesTheSameStepsAsFullForwardKinematics) {
+  const wbik::Model& model = wbik_test::asimo();
+  struct Pouring {
+    wbik::TaskSet tasks;
+    wbik::JointLimitCost cost;
+    wbik::RelativePositionTask& relative;
+    wbik::Attitude1DTask& inclination;
+    wbik::Attitude2DTask& glass;
+    std::unique_ptr<wbik::Solver> solver;
+    wbik::Data data;
+    Pouring(const wbik::Model& m, bool full)
+        : cost(m),
+          relative(tasks.add<wbik::RelativePositionTask>(m, "bottle_tip", "glass_orifice")),
+          inclination(tasks.add<wbik::Attitude1DTask>(m, "bottle_tip", Eigen::Vector3d::UnitZ())),
+          glass(tasks.add<wbik::Attitude2DTask>(m, "glass_orifice", Eigen::Vector3d::UnitZ())),
+          data(m) {
+      if (full) tasks.add<AnyFrameTask>();
+      tasks.attachInterval<wbik::BoxInterval>(relative, Eigen::Vector3d(0.02, 0.02, 0.04), 4e-5)
+          .setSlowDownBand(0.25);
+      tasks.attachInterval<wbik::ConeInterval>(glass, 0.26, 8e-4).setSlowDownBand(0.25);
+      relative.setReference(Eigen::Vector3d(0.0, 0.0, 0.2));
+      glass.setReferenceAxis(Eigen::Vector3d::UnitZ());
+      solver = std::make_unique<wbik::Solver>(m, tasks, &cost);
+      solver->setHeldOut({"heel_x", "heel_y", "heel_rz", "ub_x", "ub_y"});
+    }
+  };
+  Pouring subset(model, false), full(model, true);
+  const auto& joints = subset.solver->kinematicSubset().joints();
+  EXPECT_LT(joints.size(), static_cast<std::size_t>(model.numJoints()));
+  EXPECT_EQ(std::count(joints.begin(), joints.end(), model.jointIndex("head_pan")), 0);
+  EXPECT_EQ(full.solver->kinematicSubset().joints().size(),
+            static_cast<std::size_t>(model.numJoints()));
+
+  std::mt19937 rng(77);
+  Eigen::VectorXd q_subset = wbik::randomConfiguration(model, rng, 0.2);
+  Eigen::VectorXd q_full = q_subset;
+  int intervals_moved = 0;
+  for (int k = 0; k < 1500; ++k) {
+    const double phi = std::min(3.0, 0.004 * k);  // through the upright pole and most of a pour
+    subset.inclination.setReference(Eigen::VectorXd::Constant(1, phi));
+    full.inclination.setReference(Eigen::VectorXd::Constant(1, phi));
+    const wbik::SolverStatus a = subset.solver->step(subset.data, q_subset, 0.002);
+    const wbik::SolverStatus b = full.solver->step(full.data, q_full, 0.002);
+    ASSERT_TRUE(a.ok()) << k;
+    ASSERT_TRUE(b.ok()) << k;
+    ASSERT_EQ(a.damping, b.damping) << k;
+    for (int i = 0; i < model.nq(); ++i)
+      ASSERT_EQ(q_subset[i], q_full[i]) << "step " << k << ", coordinate " << i;
+    intervals_moved += subset.glass.commandAxis() != subset.glass.referenceAxis();
+  }
+  EXPECT_GT(intervals_moved, 0);  // the cone, and with it eq. 9, took part
 }
 
 }  // namespace
