@@ -1,5 +1,6 @@
 // The solver on the paper's model: reachable targets are reached from random starts, in position
-// and attitude, while the held-out coordinates stay exactly where the caller put them.
+// and attitude, while the held-out coordinates stay exactly where the caller put them; and the
+// forward kinematics of only the frames the tasks read changes no step.
 #include <gtest/gtest.h>
 
 #include <algorithm>
