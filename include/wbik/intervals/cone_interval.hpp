@@ -96,9 +96,9 @@ class ConeInterval : public DisplacementInterval {
   }
 
   /// Slows steps that open the angle to a_ref (step . a_ref < 0) inside the band at the rim.
-  void slowDown(Eigen::Vector3d& step) const {
+  void slowDown(Eigen::Vector3d& step) {
     if (max_angle_ >= unit_sphere::kPi || step.dot(reference_) >= 0.0) return;
-    const double remaining = max_angle_ - unit_sphere::angleBetween(reference_, command_);
+    const double remaining = max_angle_ - angleToReference();
     step *= slowDownFactor(remaining, slowDownBand() * max_angle_);
   }
 
@@ -107,9 +107,7 @@ class ConeInterval : public DisplacementInterval {
   /// to a_ref, a_rot has no direction; the side of the previous axis, then that of the motion,
   /// then any side is taken.
   void clip(const Eigen::Vector3d& previous, const Eigen::Vector3d& motion) {
-    if (max_angle_ >= unit_sphere::kPi ||
-        unit_sphere::angleBetween(reference_, command_) <= max_angle_)
-      return;
+    if (max_angle_ >= unit_sphere::kPi || angleToReference() <= max_angle_) return;
     if (max_angle_ == 0.0) {
       command_ = reference_;
       return;
@@ -131,8 +129,22 @@ class ConeInterval : public DisplacementInterval {
         unit_sphere::rotateAbout(rotation_axis.normalized(), max_angle_, reference_).normalized();
   }
 
+  /// The angle between a_ref and a_cmd, measured once per pair of axes: the clip of one step and
+  /// the slow-down of the next ask for the same one.
+  double angleToReference() {
+    if (command_ != angle_command_ || reference_ != angle_reference_) {
+      angle_ = unit_sphere::angleBetween(reference_, command_);
+      angle_command_ = command_;
+      angle_reference_ = reference_;
+    }
+    return angle_;
+  }
+
   AxisTask* task_ = nullptr;
   double max_angle_ = 0.0;
+  double angle_ = 0.0;
+  Eigen::Vector3d angle_command_ = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d angle_reference_ = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d reference_ = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d command_ = Eigen::Vector3d::UnitZ();
 };
