@@ -26,32 +26,16 @@ inline Eigen::Matrix3d rodrigues(const Eigen::Vector3d& axis, double s, double c
   return R;
 }
 
-/// k when the unit vector `axis` is exactly +e_k or -e_k, as most URDF axes are; -1 otherwise.
-inline int coordinateAxis(const Eigen::Vector3d& axis) {
-  if (axis.y() == 0.0 && axis.z() == 0.0) return 0;
-  if (axis.x() == 0.0 && axis.z() == 0.0) return 1;
-  if (axis.x() == 0.0 && axis.y() == 0.0) return 2;
-  return -1;
-}
-
-/// R <- R * Rot(axis, angle), given the sine and cosine of the angle. About a coordinate axis
-/// only two columns mix (12 products instead of building the Rodrigues matrix and a full 3x3
-/// product).
-template <typename Rotation>
-inline void rotateAboutOwnAxis(Eigen::MatrixBase<Rotation>& R, const Eigen::Vector3d& axis,
-                               double sine, double c) {
-  const int k = coordinateAxis(axis);
-  if (k < 0) {
-    const Eigen::Matrix3d before = R;
-    R.noalias() = before * rodrigues(axis, sine, c);
-    return;
-  }
-  // Rot(-e_k, q) = Rot(e_k, -q); the columns i, j after k (cyclically) span the turning plane.
-  const double s = axis[k] > 0.0 ? sine : -sine;
-  const int i = k == 2 ? 0 : k + 1, j = k == 0 ? 2 : k - 1;
-  const Eigen::Vector3d ci = R.col(i), cj = R.col(j);
-  R.col(i) = c * ci + s * cj;
-  R.col(j) = c * cj - s * ci;
+/// R_out = R_in * Rot(e_k, angle) from the angle's sine and cosine (for the axis -e_k, pass
+/// -sine): column k stays, the two after it (cyclically) span the turning plane and mix. 12
+/// products instead of a Rodrigues matrix and a 3 x 3 product. R_out may be R_in.
+template <typename In, typename Out>
+inline void turnAboutCoordinateAxis(const In& R_in, int k, double s, double c, Out&& R_out) {
+  const int i = k == 2 ? 0 : k + 1, l = k == 0 ? 2 : k - 1;
+  const Eigen::Vector3d ci = R_in.col(i), cl = R_in.col(l);
+  R_out.col(k) = R_in.col(k);
+  R_out.col(i) = c * ci + s * cl;
+  R_out.col(l) = c * cl - s * ci;
 }
 
 /// Exact tests (no tolerance): a shortcut taken on them must give the same result as the product.
@@ -102,55 +86,63 @@ inline void updateJointPositions(const Model& model, Data& data,
   sinCos(data.joint_position.data(), data.joint_sin.data(), data.joint_cos.data(), n);
 }
 
-/// World pose and axis of joint j from its parent's pose and its position (already updated).
+/// The motion of joint j applied to `before`, the rotation of T_parent P_j (it may be the joint's
+/// own pose block): the world axis, the rotation and, for a prismatic joint, the translation.
+template <typename Before>
+inline void applyJointMotion(const Model& model, Data& data, int j, const Before& before) {
+  const std::size_t u = static_cast<std::size_t>(j);
+  const JointShortcut& shortcut = model.jointShortcuts()[u];
+  const int k = shortcut.axis_index;
+  Eigen::Isometry3d& pose = data.joint_pose[u];
+  Eigen::Vector3d& world_axis = data.joint_axis[u];
+  // The joint axis is invariant under its own rotation, so it is read before the motion.
+  if (k < 0)
+    world_axis.noalias() = before * model.axes()[u];
+  else if (shortcut.negative_axis)
+    world_axis = -before.col(k);
+  else
+    world_axis = before.col(k);
+  auto R = pose.linear();
+  if (model.jointTypes()[u] == ElementaryJointType::Revolute) {
+    const double sine = data.joint_sin[j], c = data.joint_cos[j];
+    if (k >= 0) {
+      turnAboutCoordinateAxis(before, k, shortcut.negative_axis ? -sine : sine, c, R);
+    } else {
+      const Eigen::Matrix3d copy = before;
+      R.noalias() = copy * rodrigues(model.axes()[u], sine, c);
+    }
+  } else {
+    R = before;
+    pose.translation() += data.joint_position[j] * world_axis;
+  }
+}
+
+/// World pose and axis of joint j from its parent's pose and its position (already updated). The
+/// model's shortcuts skip the parts of T_parent P_j that are trivial; in the common URDF case
+/// (no rotation in the placement) the parent's rotation is turned straight into the joint's.
 inline void updateJoint(const Model& model, Data& data, int j) {
   const std::size_t u = static_cast<std::size_t>(j);
   const Eigen::Isometry3d& placement = model.placements()[u];
-  const Eigen::Vector3d& axis = model.axes()[u];
   const JointShortcut& shortcut = model.jointShortcuts()[u];
-  const bool revolute = model.jointTypes()[u] == ElementaryJointType::Revolute;
   Eigen::Isometry3d& pose = data.joint_pose[u];
-  Eigen::Vector3d& world_axis = data.joint_axis[u];
   const int p = model.parents()[u];
-  const int k = shortcut.axis_index;
-  if (p >= 0 && shortcut.identity_rotation && k >= 0) {
-    // The common URDF case: the parent's rotation, turned about one of its own axes. The
-    // columns are written once, straight from the parent's.
-    const Eigen::Isometry3d& parent = data.joint_pose[static_cast<std::size_t>(p)];
-    const auto P = parent.linear();
-    if (shortcut.zero_offset)
-      pose.translation() = parent.translation();
-    else
-      pose.translation().noalias() = P * placement.translation() + parent.translation();
-    world_axis = shortcut.negative_axis ? Eigen::Vector3d(-P.col(k)) : Eigen::Vector3d(P.col(k));
-    auto R = pose.linear();
-    if (revolute) {
-      const double c = data.joint_cos[j];
-      const double sine = shortcut.negative_axis ? -data.joint_sin[j] : data.joint_sin[j];
-      const int i = k == 2 ? 0 : k + 1, l = k == 0 ? 2 : k - 1;
-      R.col(k) = P.col(k);
-      R.col(i) = c * P.col(i) + sine * P.col(l);
-      R.col(l) = c * P.col(l) - sine * P.col(i);
-    } else {
-      R = P;
-      pose.translation() += data.joint_position[j] * world_axis;
-    }
+  if (p < 0) {
+    pose.translation() = placement.translation();
+    pose.linear() = placement.linear();
+    applyJointMotion(model, data, j, pose.linear());
     return;
   }
-  if (p < 0) {
-    pose.linear() = placement.linear();
-    pose.translation() = placement.translation();
-  } else {
-    composeRigid(data.joint_pose[static_cast<std::size_t>(p)], placement, pose);
+  const Eigen::Isometry3d& parent = data.joint_pose[static_cast<std::size_t>(p)];
+  if (shortcut.zero_offset)
+    pose.translation() = parent.translation();
+  else
+    pose.translation().noalias() = parent.linear() * placement.translation() + parent.translation();
+  if (shortcut.identity_rotation) {
+    applyJointMotion(model, data, j, parent.linear());
+    return;
   }
-  // The joint axis is invariant under its own rotation, so it is read before the motion.
-  world_axis.noalias() = pose.linear() * axis;
-  if (revolute) {
-    auto R = pose.linear();
-    rotateAboutOwnAxis(R, axis, data.joint_sin[j], data.joint_cos[j]);
-  } else {
-    pose.translation() += data.joint_position[j] * world_axis;
-  }
+  pose.linear().noalias() = parent.linear() * placement.linear();
+  applyJointMotion(model, data, j, pose.linear());
 }
 
 /// World pose of frame f from its parent joint's pose (already updated).
@@ -230,28 +222,35 @@ inline void forwardKinematics(const Model& model, Data& data,
     detail::updateFrame(model, data, f);
 }
 
+namespace detail {
+
+/// Calls visit(u) for every elementary joint u on the path from frame `frame` to the root, and
+/// for nothing else: Jacobian columns off that path are zero.
+template <typename Visit>
+inline void forEachJointOnPath(const Model& model, int frame, Visit&& visit) {
+  const auto& parents = model.parents();
+  for (int j = model.frames()[static_cast<std::size_t>(frame)].parent_joint; j >= 0;
+       j = parents[static_cast<std::size_t>(j)])
+    visit(static_cast<std::size_t>(j));
+}
+
+}  // namespace detail
+
 /// J += scale * (world-frame translational Jacobian of the point `point`, given in frame
 /// `frame`'s coordinates and fixed to it). Touches only the columns on the frame's path to the
 /// root, so that differences of Jacobians (relative positions) need no temporaries.
 inline void addPointJacobian(const Model& model, const Data& data, int frame,
                              const Eigen::Vector3d& point, double scale,
                              Eigen::Ref<Eigen::Matrix3Xd> J) {
-  const std::size_t f = static_cast<std::size_t>(frame);
-  const Eigen::Vector3d p = data.frame_pose[f] * point;
-  const auto& parents = model.parents();
-  const auto& dofs = model.jointDofs();
-  const auto& multipliers = model.mimicMultipliers();
-  const auto& types = model.jointTypes();
-  for (int j = model.frames()[f].parent_joint; j >= 0; j = parents[static_cast<std::size_t>(j)]) {
-    const std::size_t u = static_cast<std::size_t>(j);
+  const Eigen::Vector3d p = data.frame_pose[static_cast<std::size_t>(frame)] * point;
+  detail::forEachJointOnPath(model, frame, [&](std::size_t u) {
     const Eigen::Vector3d& a = data.joint_axis[u];
-    const double s = scale * multipliers[u];
-    if (types[u] == ElementaryJointType::Revolute) {
-      J.col(dofs[u]) += s * a.cross(p - data.joint_pose[u].translation());
-    } else {
-      J.col(dofs[u]) += s * a;
-    }
-  }
+    const double s = scale * model.mimicMultipliers()[u];
+    if (model.jointTypes()[u] == ElementaryJointType::Revolute)
+      J.col(model.jointDofs()[u]) += s * a.cross(p - data.joint_pose[u].translation());
+    else
+      J.col(model.jointDofs()[u]) += s * a;
+  });
 }
 
 /// World-frame translational Jacobian (3 x nv) of the point `point` given in frame `frame`'s
@@ -270,32 +269,21 @@ template <int R>
 inline void addProjectedRotationJacobian(const Model& model, const Data& data, int frame,
                                          const Eigen::Matrix<double, R, 3>& D, double scale,
                                          Eigen::Ref<Eigen::MatrixXd> rows) {
-  const auto& parents = model.parents();
-  const auto& dofs = model.jointDofs();
-  const auto& multipliers = model.mimicMultipliers();
-  const auto& types = model.jointTypes();
-  for (int j = model.frames()[static_cast<std::size_t>(frame)].parent_joint; j >= 0;
-       j = parents[static_cast<std::size_t>(j)]) {
-    const std::size_t u = static_cast<std::size_t>(j);
-    if (types[u] == ElementaryJointType::Revolute)
-      rows.template block<R, 1>(0, dofs[u]) += (scale * multipliers[u]) * (D * data.joint_axis[u]);
-  }
+  detail::forEachJointOnPath(model, frame, [&](std::size_t u) {
+    if (model.jointTypes()[u] == ElementaryJointType::Revolute)
+      rows.template block<R, 1>(0, model.jointDofs()[u]) +=
+          (scale * model.mimicMultipliers()[u]) * (D * data.joint_axis[u]);
+  });
 }
 
 /// World-frame rotational Jacobian (3 x nv) of frame `frame`: its angular velocity is J * qdot.
 inline void rotationJacobian(const Model& model, const Data& data, int frame,
                              Eigen::Ref<Eigen::Matrix3Xd> J) {
   J.setZero();
-  const auto& parents = model.parents();
-  const auto& dofs = model.jointDofs();
-  const auto& multipliers = model.mimicMultipliers();
-  const auto& types = model.jointTypes();
-  for (int j = model.frames()[static_cast<std::size_t>(frame)].parent_joint; j >= 0;
-       j = parents[static_cast<std::size_t>(j)]) {
-    const std::size_t u = static_cast<std::size_t>(j);
-    if (types[u] == ElementaryJointType::Revolute)
-      J.col(dofs[u]) += multipliers[u] * data.joint_axis[u];
-  }
+  detail::forEachJointOnPath(model, frame, [&](std::size_t u) {
+    if (model.jointTypes()[u] == ElementaryJointType::Revolute)
+      J.col(model.jointDofs()[u]) += model.mimicMultipliers()[u] * data.joint_axis[u];
+  });
 }
 
 /// World-frame 6 x nv Jacobian of frame `frame`'s origin: rows 0-2 linear, rows 3-5 angular.
