@@ -66,10 +66,6 @@ class Attitude2DTask : public AxisTask {
   const Attitude2DOptions& options() const { return options_; }
 
  private:
-  bool isAligned(double angle) const { return angle <= options_.singular_angle; }
-  bool isOpposite(double angle) const { return angle >= kPi - options_.singular_angle; }
-
-  static constexpr double kPi = 3.14159265358979323846;
   int frame_;
   Eigen::Vector3d body_axis_;
   Attitude2DOptions options_;
@@ -135,18 +131,19 @@ inline void Attitude2DTask::update(const Model& model, const Data& data,
 }
 
 inline void Attitude2DTask::error(Eigen::Ref<Eigen::VectorXd> error) const {
+  // The same classification as update(), for the command as it is now.
   const Eigen::Vector3d cross = current_.cross(command_);
-  const double sine = cross.norm();
-  const double angle = std::atan2(sine, current_.dot(command_));
-  if (isAligned(angle)) {
+  const double sine = cross.norm(), cosine = current_.dot(command_);
+  const bool regular = sine > singular_sine_;
+  if (!regular && cosine > 0.0) {
     error[0] = 0.0;
     error[1] = 0.0;
-  } else if (isOpposite(angle)) {
+  } else if (!regular) {
     // Any axis orthogonal to a_g turns it onto a_cmd: the one update() chose, the aux y axis.
     error[0] = 0.0;
-    error[1] = angle;
+    error[1] = std::atan2(sine, cosine);
   } else {
-    const Eigen::Vector3d rotation = (angle / sine) * cross;
+    const Eigen::Vector3d rotation = (std::atan2(sine, cosine) / sine) * cross;
     error[0] = aux_.row(0).dot(rotation);
     error[1] = aux_.row(1).dot(rotation);
   }

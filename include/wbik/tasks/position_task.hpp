@@ -52,8 +52,7 @@ class PositionTask : public VectorTask {
   Eigen::Vector3d point_;
   Axes axes_;
   std::array<int, 3> rows_;
-  Eigen::Matrix3Xd point_jacobian_;      // world velocity of the point
-  Eigen::Matrix3Xd reference_jacobian_;  // world velocity of the point were it fixed to r
+  Eigen::Matrix3Xd point_jacobian_;  // world velocity of the point
 };
 
 inline PositionTask::PositionTask(const Model& model, std::string_view frame,
@@ -65,15 +64,13 @@ inline PositionTask::PositionTask(const Model& model, std::string_view frame,
       point_(point_in_frame),
       axes_(axes),
       rows_(axes.indices()),
-      point_jacobian_(3, model.nv()),
-      reference_jacobian_(3, model.nv()) {
+      point_jacobian_(3, model.nv()) {
   if (!point_in_frame.allFinite())
     throw std::invalid_argument("task '" + name() + "': the point must be finite");
   if (reference_frame_ == frame_)
     throw std::invalid_argument("task '" + name() +
                                 "': a point expressed in its own frame is constant");
   point_jacobian_.setZero();
-  reference_jacobian_.setZero();
 }
 
 inline void PositionTask::update(const Model& model, const Data& data,
@@ -87,8 +84,7 @@ inline void PositionTask::update(const Model& model, const Data& data,
     // d/dt R_r^T (p - p_r) = R_r^T (J_p - J_r + [p - p_r]x J_Rr) qdot, where J_r - [p - p_r]x J_Rr
     // is the Jacobian of p taken as a point fixed to r: one point Jacobian, and the joints that
     // move p and r alike cancel exactly.
-    pointJacobian(model, data, reference_frame_, x, reference_jacobian_);
-    point_jacobian_ -= reference_jacobian_;
+    addPointJacobian(model, data, reference_frame_, x, -1.0, point_jacobian_);
     expressInFrame(T_r.linear(), point_jacobian_);
   }
   for (int k = 0; k < dim(); ++k) {

@@ -59,8 +59,8 @@ class RelativePositionTask : public VectorTask {
   Eigen::Vector3d point_b_, point_g_;
   Axes axes_;
   std::array<int, 3> rows_;
-  Eigen::Matrix3Xd jacobian_b_, jacobian_g_;  // world point Jacobians
-  Eigen::Matrix3Xd projection_rotation_;      // J_Rf, world angular velocity of f
+  Eigen::Matrix3Xd world_jacobian_;       // J_b - J_g in world coordinates
+  Eigen::Matrix3Xd projection_rotation_;  // J_Rf, world angular velocity of f
 };
 
 inline RelativePositionTask::RelativePositionTask(const Model& model, std::string_view frame_b,
@@ -76,8 +76,7 @@ inline RelativePositionTask::RelativePositionTask(const Model& model, std::strin
       point_g_(point_g),
       axes_(axes),
       rows_(axes.indices()),
-      jacobian_b_(Eigen::Matrix3Xd::Zero(3, model.nv())),
-      jacobian_g_(Eigen::Matrix3Xd::Zero(3, model.nv())),
+      world_jacobian_(Eigen::Matrix3Xd::Zero(3, model.nv())),
       projection_rotation_(Eigen::Matrix3Xd::Zero(3, model.nv())) {
   if (!point_b.allFinite() || !point_g.allFinite())
     throw std::invalid_argument("task '" + name() + "': the points must be finite");
@@ -86,33 +85,33 @@ inline RelativePositionTask::RelativePositionTask(const Model& model, std::strin
 inline void RelativePositionTask::update(const Model& model, const Data& data,
                                          Eigen::Ref<Eigen::MatrixXd> jacobian) {
   Eigen::Vector3d d = framePoint(data, frame_b_, point_b_) - framePoint(data, frame_g_, point_g_);
-  if (projection_frame_ < 0 && axes_ == Axes::all()) {
-    // World coordinates, all axes: eq. 6 accumulated straight into the task's rows.
+  // Eq. 6, J_b - J_g, accumulated: straight into the task's rows for all axes in world
+  // coordinates, else into a world Jacobian that is projected and whose rows are picked below.
+  const bool direct = projection_frame_ < 0 && axes_ == Axes::all();
+  Eigen::Ref<Eigen::Matrix3Xd> J = direct ? Eigen::Ref<Eigen::Matrix3Xd>(jacobian.topRows<3>())
+                                          : Eigen::Ref<Eigen::Matrix3Xd>(world_jacobian_);
+  J.setZero();
+  addPointJacobian(model, data, frame_b_, point_b_, 1.0, J);
+  addPointJacobian(model, data, frame_g_, point_g_, -1.0, J);
+  if (direct) {
     value_ = d;
-    auto J = jacobian.topRows<3>();
-    J.setZero();
-    addPointJacobian(model, data, frame_b_, point_b_, 1.0, J);
-    addPointJacobian(model, data, frame_g_, point_g_, -1.0, J);
     return;
   }
-  pointJacobian(model, data, frame_b_, point_b_, jacobian_b_);
-  pointJacobian(model, data, frame_g_, point_g_, jacobian_g_);
-  jacobian_b_ -= jacobian_g_;  // eq. 6: J_b - J_g
   if (projection_frame_ >= 0) {
     // A moving projection frame adds its rotation: d/dt R_f^T d = R_f^T (J_b - J_g + [d]x J_Rf)
     // qdot.
     rotationJacobian(model, data, projection_frame_, projection_rotation_);
-    for (Eigen::Index c = 0; c < jacobian_b_.cols(); ++c)
-      jacobian_b_.col(c) += d.cross(projection_rotation_.col(c));
+    for (Eigen::Index c = 0; c < world_jacobian_.cols(); ++c)
+      world_jacobian_.col(c) += d.cross(projection_rotation_.col(c));
     const Eigen::Matrix3d& R_f =
         data.frame_pose[static_cast<std::size_t>(projection_frame_)].linear();
-    expressInFrame(R_f, jacobian_b_);
+    expressInFrame(R_f, world_jacobian_);
     d = R_f.transpose() * d.eval();
   }
   for (int k = 0; k < dim(); ++k) {
     const int axis = rows_[static_cast<std::size_t>(k)];
     value_[k] = d[axis];
-    jacobian.row(k) = jacobian_b_.row(axis);
+    jacobian.row(k) = world_jacobian_.row(axis);
   }
 }
 
