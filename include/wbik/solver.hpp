@@ -470,7 +470,8 @@ class Solver {
     if (alpha > 0.0) xdot.head(m) += alpha * weighted_task_gradient_.head(m);
     solveInPlace(m, xdot.data());
     const Eigen::Index na = root_weight_.size();
-    // B^T y as a sum of the columns of scaled_, each a contiguous axpy.
+    // B^T y as a sum of the columns of scaled_, each a contiguous axpy. The first column
+    // initialises the sum: a separate zero fill becomes a memset call (measured 2 % of a step).
     double* work = work_nv_.data();
     const double y0 = m > 0 ? xdot[0] : 0.0;
     for (Eigen::Index k = 0; k < na; ++k)
