@@ -341,6 +341,46 @@ TEST(PackedLdlt, FactorSolveAndTraceOfInverseMatchEigenForEverySize) {
       expectFactorisationMatchesEigen(A, 0.0, rng);
 }
 
+// The sizes with a kernel of their own must give what the loop over any size gives, bit for bit,
+// including a rejection at the same pivot; kMaxSize lies above the largest of them.
+TEST(PackedLdlt, FixedSizeKernelsEqualTheAnySizeLoopBitForBit) {
+  static_assert(kMaxSize > wbik::detail::kMaxFixedSize, "test a size without a kernel too");
+  std::mt19937 rng(16);
+  for (int m = 1; m <= kMaxSize; ++m) {
+    std::vector<MatrixXd> matrices = wellConditionedMatrices(m, rng);
+    MatrixXd indefinite = matrices.front();
+    indefinite(m - 1, m - 1) = -1.0;
+    matrices.push_back(indefinite);
+    for (const MatrixXd& A : matrices) {
+      for (double lambda2 : {0.0, 1e-4}) {
+        const std::vector<double> packed = packLower(A);
+        const std::size_t mm = static_cast<std::size_t>(m * m), mu = static_cast<std::size_t>(m);
+        std::vector<double> F(mm, kNaN), F_any(mm, kNaN), d(mu, kNaN), d_any(mu, kNaN);
+        std::vector<double> column(mu, kNaN);
+        const bool ok =
+            wbik::detail::factorLdlt(m, packed.data(), lambda2, F.data(), d.data(), column.data());
+        const bool ok_any = wbik::detail::factorLdltAnySize(m, packed.data(), lambda2, F_any.data(),
+                                                            d_any.data(), column.data());
+        ASSERT_EQ(ok, ok_any) << "m = " << m;
+        if (!ok) continue;
+        for (int i = 0; i < m; ++i) {
+          EXPECT_EQ(d[static_cast<std::size_t>(i)], d_any[static_cast<std::size_t>(i)])
+              << "m = " << m << ", pivot " << i;
+          for (int j = 0; j <= i; ++j)
+            EXPECT_EQ(F[static_cast<std::size_t>(i * m + j)],
+                      F_any[static_cast<std::size_t>(i * m + j)])
+                << "m = " << m << ", entry (" << i << ", " << j << ")";
+        }
+        VectorXd x = randomMatrix(m, 1, rng), x_any = x;
+        wbik::detail::solveLdlt(m, F.data(), d.data(), x.data());
+        wbik::detail::solveLdltAnySize(m, F.data(), d.data(), x_any.data());
+        for (int i = 0; i < m; ++i)
+          EXPECT_EQ(x[i], x_any[i]) << "m = " << m << ", entry " << i;
+      }
+    }
+  }
+}
+
 TEST(PackedLdlt, DampedFactorisationIsThatOfAPlusLambda2I) {
   std::mt19937 rng(7);
   for (int m = 1; m <= kMaxSize; ++m) {

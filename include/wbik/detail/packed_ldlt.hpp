@@ -68,43 +68,60 @@ inline void dotProducts2x2(const double* a0, const double* a1, const double* b0,
   out[3] = v11;
 }
 
-/// Lower triangle of A = B B^T (j <= i), B (m x n) given by its rows: row i at bt + i * stride.
-/// Pairs of rows against pairs of rows, so that each loaded entry is used twice.
-inline void gramLower(int m, const double* bt, Eigen::Index stride, Eigen::Index n, double* A) {
+/// Lower triangle of A = B B^T (j <= i) into A[i * ld + j], B (rows x n) given by its rows: row i
+/// at bt + i * stride. Pairs of rows against pairs of rows, so that each loaded entry is used
+/// twice. With ld = rows - 1 the last row lands after the (rows - 1)^2 entries of the others: the
+/// solver appends the weighted gradient to B that way and gets J W^-1 g from the same products.
+inline void gramLower(int rows, int ld, const double* bt, Eigen::Index stride, Eigen::Index n,
+                      double* A) {
   int i = 0;
   double d[4];
-  for (; i + 2 <= m; i += 2) {
+  for (; i + 2 <= rows; i += 2) {
     const double* a0 = bt + i * stride;
     for (int j = 0; j <= i; j += 2) {
       const double* b0 = bt + j * stride;
       dotProducts2x2(a0, a0 + stride, b0, b0 + stride, n, d);
-      A[i * m + j] = d[0];
-      if (j < i) A[i * m + j + 1] = d[1];
-      A[(i + 1) * m + j] = d[2];
-      A[(i + 1) * m + j + 1] = d[3];
+      A[i * ld + j] = d[0];
+      if (j < i) A[i * ld + j + 1] = d[1];
+      A[(i + 1) * ld + j] = d[2];
+      A[(i + 1) * ld + j + 1] = d[3];
     }
   }
-  if (i < m) {
+  if (i < rows) {
     const double* a0 = bt + i * stride;
     int j = 0;
     for (; j + 2 <= i; j += 2) {
       const double* b0 = bt + j * stride;
       dotProducts2x2(a0, a0, b0, b0 + stride, n, d);
-      A[i * m + j] = d[0];
-      A[i * m + j + 1] = d[1];
+      A[i * ld + j] = d[0];
+      A[i * ld + j + 1] = d[1];
     }
     for (; j <= i; ++j)
-      A[i * m + j] = dotProduct(a0, bt + j * stride, n);
+      A[i * ld + j] = dotProduct(a0, bt + j * stride, n);
   }
 }
 
-/// A + lambda2 I = L D L^T, L unit lower in F (strict lower part), D^-1 in inverse_diagonal.
-/// Right-looking: no square roots, and the updates of a column are independent of each other.
-/// False when not positive definite up to rounding (a pivot at or below 1e-14 (1 + |A_kk|));
-/// a singular A may pass with a pivot of rounding size, which the eigenvalue bounds then show.
-/// `column` needs m entries.
-inline bool factorLdlt(int m, const double* A, double lambda2, double* F, double* inverse_diagonal,
-                       double* column) {
+/// gramLower into the row-major packed m x m lower triangle (ld = m).
+inline void gramLower(int m, const double* bt, Eigen::Index stride, Eigen::Index n, double* A) {
+  gramLower(m, m, bt, stride, n, A);
+}
+
+// Loops of a compile-time trip count unrolled completely, so that the kernels of a fixed size keep
+// the matrix in registers and lose their loop control.
+#if defined(__clang__)
+#define WBIK_UNROLL _Pragma("unroll")
+#elif defined(__GNUC__)
+#define WBIK_UNROLL _Pragma("GCC unroll 16")
+#else
+#define WBIK_UNROLL
+#endif
+
+/// The sizes up to which factorLdlt and solveLdlt run a kernel compiled for that size.
+constexpr int kMaxFixedSize = 12;
+
+/// factorLdlt for m rows; same operations in the same order as the fixed-size kernels.
+inline bool factorLdltAnySize(int m, const double* A, double lambda2, double* F,
+                              double* inverse_diagonal, double* column) {
   for (int i = 0; i < m; ++i) {
     for (int j = 0; j < i; ++j)
       F[i * m + j] = A[i * m + j];
@@ -126,6 +143,84 @@ inline bool factorLdlt(int m, const double* A, double lambda2, double* F, double
     }
   }
   return true;
+}
+
+/// factorLdlt for M rows, the matrix in local variables.
+template <int M>
+inline bool factorLdltFixed(const double* A, double lambda2, double* F, double* inverse_diagonal) {
+  double f[M * M];
+  double column[M];
+  WBIK_UNROLL
+  for (int i = 0; i < M; ++i) {
+    WBIK_UNROLL
+    for (int j = 0; j < i; ++j)
+      f[i * M + j] = A[i * M + j];
+    f[i * M + i] = A[i * M + i] + lambda2;
+  }
+  WBIK_UNROLL
+  for (int k = 0; k < M; ++k) {
+    const double d = f[k * M + k];
+    if (!(d > 1e-14 * (1.0 + std::abs(A[k * M + k])))) return false;
+    const double inverse = 1.0 / d;
+    inverse_diagonal[k] = inverse;
+    WBIK_UNROLL
+    for (int i = k + 1; i < M; ++i) {
+      column[i] = f[i * M + k];
+      f[i * M + k] = column[i] * inverse;
+    }
+    WBIK_UNROLL
+    for (int i = k + 1; i < M; ++i) {
+      const double l = f[i * M + k];
+      WBIK_UNROLL
+      for (int j = k + 1; j <= i; ++j)
+        f[i * M + j] -= l * column[j];
+    }
+  }
+  WBIK_UNROLL
+  for (int i = 0; i < M; ++i) {
+    WBIK_UNROLL
+    for (int j = 0; j <= i; ++j)
+      F[i * M + j] = f[i * M + j];
+  }
+  return true;
+}
+
+/// A + lambda2 I = L D L^T, L unit lower in F (strict lower part), D^-1 in inverse_diagonal.
+/// Right-looking: no square roots, and the updates of a column are independent of each other.
+/// False when not positive definite up to rounding (a pivot at or below 1e-14 (1 + |A_kk|));
+/// a singular A may pass with a pivot of rounding size, which the eigenvalue bounds then show.
+/// `column` needs m entries. Sizes up to kMaxFixedSize run a kernel of that size, with the same
+/// result to the last bit.
+inline bool factorLdlt(int m, const double* A, double lambda2, double* F, double* inverse_diagonal,
+                       double* column) {
+  switch (m) {
+    case 1:
+      return factorLdltFixed<1>(A, lambda2, F, inverse_diagonal);
+    case 2:
+      return factorLdltFixed<2>(A, lambda2, F, inverse_diagonal);
+    case 3:
+      return factorLdltFixed<3>(A, lambda2, F, inverse_diagonal);
+    case 4:
+      return factorLdltFixed<4>(A, lambda2, F, inverse_diagonal);
+    case 5:
+      return factorLdltFixed<5>(A, lambda2, F, inverse_diagonal);
+    case 6:
+      return factorLdltFixed<6>(A, lambda2, F, inverse_diagonal);
+    case 7:
+      return factorLdltFixed<7>(A, lambda2, F, inverse_diagonal);
+    case 8:
+      return factorLdltFixed<8>(A, lambda2, F, inverse_diagonal);
+    case 9:
+      return factorLdltFixed<9>(A, lambda2, F, inverse_diagonal);
+    case 10:
+      return factorLdltFixed<10>(A, lambda2, F, inverse_diagonal);
+    case 11:
+      return factorLdltFixed<11>(A, lambda2, F, inverse_diagonal);
+    case 12:
+      return factorLdltFixed<12>(A, lambda2, F, inverse_diagonal);
+    default:
+      return factorLdltAnySize(m, A, lambda2, F, inverse_diagonal, column);
+  }
 }
 
 /// A lower bound on the smallest eigenvalue of A = L D L^T from its pivots and diagonal alone,
@@ -179,10 +274,8 @@ inline double traceOfInverse(int m, const double* F, const double* inverse_diago
   return sum;
 }
 
-/// b <- (L D L^T)^-1 b. Both substitutions are column-oriented: once an entry is final, it is
-/// subtracted from all later ones at once, so the dependency chain is one multiply-subtract per
-/// row.
-inline void solveLdlt(int m, const double* F, const double* inverse_diagonal, double* b) {
+/// solveLdlt for m rows; same operations in the same order as the fixed-size kernels.
+inline void solveLdltAnySize(int m, const double* F, const double* inverse_diagonal, double* b) {
   for (int k = 0; k + 1 < m; ++k) {
     const double x = b[k];
     for (int i = k + 1; i < m; ++i)
@@ -195,6 +288,67 @@ inline void solveLdlt(int m, const double* F, const double* inverse_diagonal, do
     const double* Fi = F + i * m;
     for (int k = 0; k < i; ++k)
       b[k] -= Fi[k] * x;
+  }
+}
+
+/// solveLdlt for M rows, the right-hand side in local variables.
+template <int M>
+inline void solveLdltFixed(const double* F, const double* inverse_diagonal, double* b) {
+  double x[M];
+  WBIK_UNROLL
+  for (int i = 0; i < M; ++i)
+    x[i] = b[i];
+  WBIK_UNROLL
+  for (int k = 0; k + 1 < M; ++k) {
+    WBIK_UNROLL
+    for (int i = k + 1; i < M; ++i)
+      x[i] -= F[i * M + k] * x[k];
+  }
+  WBIK_UNROLL
+  for (int i = 0; i < M; ++i)
+    x[i] *= inverse_diagonal[i];
+  WBIK_UNROLL
+  for (int i = M - 1; i > 0; --i) {
+    WBIK_UNROLL
+    for (int k = 0; k < i; ++k)
+      x[k] -= F[i * M + k] * x[i];
+  }
+  WBIK_UNROLL
+  for (int i = 0; i < M; ++i)
+    b[i] = x[i];
+}
+
+/// b <- (L D L^T)^-1 b. Both substitutions are column-oriented: once an entry is final, it is
+/// subtracted from all later ones at once, so the dependency chain is one multiply-subtract per
+/// row. Sizes up to kMaxFixedSize run a kernel of that size, with the same result to the last bit.
+inline void solveLdlt(int m, const double* F, const double* inverse_diagonal, double* b) {
+  switch (m) {
+    case 1:
+      return solveLdltFixed<1>(F, inverse_diagonal, b);
+    case 2:
+      return solveLdltFixed<2>(F, inverse_diagonal, b);
+    case 3:
+      return solveLdltFixed<3>(F, inverse_diagonal, b);
+    case 4:
+      return solveLdltFixed<4>(F, inverse_diagonal, b);
+    case 5:
+      return solveLdltFixed<5>(F, inverse_diagonal, b);
+    case 6:
+      return solveLdltFixed<6>(F, inverse_diagonal, b);
+    case 7:
+      return solveLdltFixed<7>(F, inverse_diagonal, b);
+    case 8:
+      return solveLdltFixed<8>(F, inverse_diagonal, b);
+    case 9:
+      return solveLdltFixed<9>(F, inverse_diagonal, b);
+    case 10:
+      return solveLdltFixed<10>(F, inverse_diagonal, b);
+    case 11:
+      return solveLdltFixed<11>(F, inverse_diagonal, b);
+    case 12:
+      return solveLdltFixed<12>(F, inverse_diagonal, b);
+    default:
+      return solveLdltAnySize(m, F, inverse_diagonal, b);
   }
 }
 
