@@ -119,13 +119,11 @@ class Solver {
     root_weight_.setZero(nv);
     updateActiveColumns();
     jacobian_.setZero(m, nv);
-    scaled_.setZero(nv, m);
-    system_.setZero(m * m);
+    scaled_.setZero(nv, m + 1);
+    system_.setZero((m + 1) * (m + 1));
     factor_.setZero(m * m);
     inverse_factor_.setZero(m * m);
     inverse_diagonal_.setZero(m);
-    root_gradient_.setZero(nv);
-    work_nv_.setZero(nv);
     softness_.setZero(m);
     task_error_.setZero(m);
     task_velocity_.setZero(m);
@@ -134,7 +132,6 @@ class Solver {
     power_vector_ = Eigen::VectorXd::Ones(m).normalized();
     weighted_task_gradient_.setZero(m);
     gradient_.setZero(nv);
-    weighted_gradient_.setZero(nv);
     qdot_.setZero(nv);
     held_velocity_.setZero(nv);
   }
@@ -207,8 +204,7 @@ class Solver {
       gradient_.setZero();
     }
 
-    if (!factorize(m, status)) return fail(status, StepCode::NumericalFailure);
-    weightGradient(m, gradient_);
+    if (!factorize(m, gradient_, status)) return fail(status, StepCode::NumericalFailure);
 
     if (cost_ && tasks_.hasIntervals()) {
       // Eq. 9: dH/dx = grad(H)^T J#, i.e. (J#)^T grad(H) = (J W^-1 J^T)^-1 J W^-1 grad(H).
@@ -227,7 +223,7 @@ class Solver {
         task_velocity_.head(m) -= held_velocity_[c] * jacobian_.col(c).head(m);
       }
     }
-    jointVelocity(m, task_velocity_, qdot_);
+    jointVelocity(m, task_velocity_, gradient_, qdot_);
     for (int c : held_columns_)
       qdot_[c] = held_velocity_[c];
 
@@ -265,10 +261,9 @@ class Solver {
     status.task_rows = m;
     jacobian_.topRows(m) = J;
     softness_.head(m).setZero();
-    if (!factorize(m, status, false)) return fail(status, StepCode::NumericalFailure);
-    weightGradient(m, gradient);
+    if (!factorize(m, gradient, status, false)) return fail(status, StepCode::NumericalFailure);
     task_velocity_.head(m) = xdot;
-    jointVelocity(m, task_velocity_, qdot);
+    jointVelocity(m, task_velocity_, gradient, qdot);
     return status;
   }
 
@@ -336,32 +331,40 @@ class Solver {
       root_weight_[static_cast<Eigen::Index>(k)] = std::sqrt(active_weight_[active_columns_[k]]);
   }
 
-  // Packs B^T = (J W^-1/2)^T over the active columns: row k of scaled_ is column k of B, so that
-  // A = B B^T is a set of contiguous dot products and J^T y one matrix-vector product.
-  void packScaledJacobian(int m) {
+  // Packs B^T = (J W^-1/2)^T over the active columns, one column of J at a time: row i of B is
+  // column i of scaled_, contiguous for the dot products of A = B B^T. Column m holds W^-1/2 g,
+  // so that the same products give J W^-1 g (eq. 9) as an extra row of A.
+  void packScaledJacobian(int m, const Eigen::Ref<const Eigen::VectorXd>& gradient) {
     const Eigen::Index na = root_weight_.size();
-    const int* columns = active_columns_.data();
-    const double* root = root_weight_.data();
+    const Eigen::Index ld = scaled_.outerStride();
     const double* J = jacobian_.data();
     const Eigen::Index stride = jacobian_.outerStride();
-    for (int i = 0; i < m; ++i) {
-      double* out = scaled_.col(i).data();  // written contiguously, read with a stride
-      for (Eigen::Index k = 0; k < na; ++k)
-        out[k] = root[k] * J[i + columns[k] * stride];
+    double* out = scaled_.data();
+    for (Eigen::Index k = 0; k < na; ++k) {
+      const int c = active_columns_[static_cast<std::size_t>(k)];
+      const double r = root_weight_[k];
+      const double* Jc = J + c * stride;
+      for (int i = 0; i < m; ++i)
+        out[k + i * ld] = r * Jc[i];
+      out[k + m * ld] = r * gradient[c];
     }
   }
 
   // Factorises J W^-1 J^T (+ row softness + singularity damping) as L D L^T: rows packed with
-  // leading dimension m in factor_, D^-1 in inverse_diagonal_. False for a non-finite Jacobian.
-  bool factorize(int m, SolverStatus& status, bool with_softness = true) {
+  // leading dimension m in factor_, D^-1 in inverse_diagonal_; J W^-1 g into
+  // weighted_task_gradient_. False for a non-finite Jacobian.
+  bool factorize(int m, const Eigen::Ref<const Eigen::VectorXd>& gradient, SolverStatus& status,
+                 bool with_softness = true) {
     if (m == 0) {
       status.min_singular_value = std::numeric_limits<double>::infinity();
       return true;
     }
-    packScaledJacobian(m);
-    // Lower triangle of A = B B^T, row-major packed: A[i m + j], j <= i.
+    packScaledJacobian(m, gradient);
+    // Lower triangle of A = B B^T, row-major packed: A[i m + j], j <= i; then row m, B W^-1/2 g.
     double* A = system_.data();
-    detail::gramLower(m, scaled_.data(), scaled_.outerStride(), root_weight_.size(), A);
+    detail::gramLower(m + 1, m, scaled_.data(), scaled_.outerStride(), root_weight_.size(), A);
+    for (int i = 0; i < m; ++i)
+      weighted_task_gradient_[i] = A[m * m + i];
     // A non-finite entry in an active column reaches its row's diagonal (a sum of squares);
     // held-out columns are checked where they are used.
     for (int r = 0; r < m; ++r)
@@ -448,45 +451,26 @@ class Solver {
     detail::solveLdlt(m, factor_.data(), inverse_diagonal_.data(), b);
   }
 
-  // W^-1 g (zero on held-out coordinates) and J W^-1 g = B (W^-1/2 g), used by eq. 9 and eq. 2.
-  void weightGradient(int m, const Eigen::Ref<const Eigen::VectorXd>& gradient) {
-    const Eigen::Index nv = gradient.size();
-    for (Eigen::Index c = 0; c < nv; ++c)
-      weighted_gradient_[c] = active_weight_[c] * gradient[c];
-    const Eigen::Index na = root_weight_.size();
-    for (Eigen::Index k = 0; k < na; ++k)
-      root_gradient_[k] = root_weight_[k] * gradient[active_columns_[static_cast<std::size_t>(k)]];
-    // Row i of B = J W^-1/2 is column i of scaled_: (J W^-1 g)_i = B_i . (W^-1/2 g).
-    for (int i = 0; i < m; ++i)
-      weighted_task_gradient_[i] =
-          detail::dotProduct(scaled_.col(i).data(), root_gradient_.data(), na);
-  }
-
-  // qdot = W^-1 J^T y - alpha W^-1 g, y = A^-1 (xdot + alpha J W^-1 g): eq. 2-3 without forming
-  // J# or N (N W^-1 g = W^-1 g - J# J W^-1 g). `xdot` holds the task velocity in its head.
+  // qdot = W^-1 (J^T y - alpha g), y = A^-1 (xdot + alpha J W^-1 g): eq. 2-3 without forming
+  // J# or N (N W^-1 g = W^-1 g - J# J W^-1 g). `xdot` holds the task velocity in its head. One
+  // dot product per active column of J, which is contiguous; held-out coordinates get 0.
   template <typename Out>
-  void jointVelocity(int m, Eigen::VectorXd& xdot, Out&& qdot) {
+  void jointVelocity(int m, Eigen::VectorXd& xdot,
+                     const Eigen::Ref<const Eigen::VectorXd>& gradient, Out&& qdot) {
     const double alpha = options_.null_space_step;
     if (alpha > 0.0) xdot.head(m) += alpha * weighted_task_gradient_.head(m);
     solveInPlace(m, xdot.data());
-    const Eigen::Index na = root_weight_.size();
-    // B^T y as a sum of the columns of scaled_, each a contiguous axpy. The first column
-    // initialises the sum: a separate zero fill becomes a memset call (measured 2 % of a step).
-    double* work = work_nv_.data();
-    const double y0 = m > 0 ? xdot[0] : 0.0;
-    for (Eigen::Index k = 0; k < na; ++k)
-      work[k] = m > 0 ? y0 * scaled_(k, 0) : 0.0;
-    for (int i = 1; i < m; ++i) {
-      const double yi = xdot[i];
-      const double* column = scaled_.col(i).data();
-      for (Eigen::Index k = 0; k < na; ++k)
-        work[k] += yi * column[k];
-    }
+    const double* y = xdot.data();
+    const double* J = jacobian_.data();
+    const Eigen::Index stride = jacobian_.outerStride();
     for (int c : held_columns_)
       qdot[c] = 0.0;
-    for (Eigen::Index k = 0; k < na; ++k) {
-      const int c = active_columns_[static_cast<std::size_t>(k)];
-      qdot[c] = root_weight_[k] * work_nv_[k] - alpha * weighted_gradient_[c];
+    for (int c : active_columns_) {
+      const double* Jc = J + c * stride;
+      double sum = 0.0;
+      for (int i = 0; i < m; ++i)
+        sum += Jc[i] * y[i];
+      qdot[c] = active_weight_[c] * (sum - alpha * gradient[c]);
     }
   }
 
@@ -505,8 +489,8 @@ class Solver {
   // capacity^2 entries each; the first m^2 hold the packed m x m matrices of the current step.
   Eigen::VectorXd system_, factor_, inverse_factor_, inverse_diagonal_;
   Eigen::VectorXd softness_, task_error_, task_velocity_, task_gradient_, work_m_, power_vector_;
-  Eigen::VectorXd weighted_task_gradient_, root_gradient_, work_nv_;
-  Eigen::VectorXd gradient_, weighted_gradient_, qdot_, held_velocity_;
+  Eigen::VectorXd weighted_task_gradient_;
+  Eigen::VectorXd gradient_, qdot_, held_velocity_;
 };
 
 }  // namespace wbik
