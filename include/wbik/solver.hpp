@@ -340,14 +340,17 @@ class Solver {
     const double* J = jacobian_.data();
     const Eigen::Index stride = jacobian_.outerStride();
     double* out = scaled_.data();
-    for (Eigen::Index k = 0; k < na; ++k) {
-      const int c = active_columns_[static_cast<std::size_t>(k)];
-      const double r = root_weight_[k];
-      const double* Jc = J + c * stride;
-      for (int i = 0; i < m; ++i)
-        out[k + i * ld] = r * Jc[i];
-      out[k + m * ld] = r * gradient[c];
-    }
+    detail::withFixedSize(m, [&](auto size) {
+      const int rows = decltype(size)::value > 0 ? decltype(size)::value : m;
+      for (Eigen::Index k = 0; k < na; ++k) {
+        const int c = active_columns_[static_cast<std::size_t>(k)];
+        const double r = root_weight_[k];
+        const double* Jc = J + c * stride;
+        for (int i = 0; i < rows; ++i)
+          out[k + i * ld] = r * Jc[i];
+        out[k + rows * ld] = r * gradient[c];
+      }
+    });
   }
 
   // Factorises J W^-1 J^T (+ row softness + singularity damping) as L D L^T: rows packed with
@@ -465,13 +468,16 @@ class Solver {
     const Eigen::Index stride = jacobian_.outerStride();
     for (int c : held_columns_)
       qdot[c] = 0.0;
-    for (int c : active_columns_) {
-      const double* Jc = J + c * stride;
-      double sum = 0.0;
-      for (int i = 0; i < m; ++i)
-        sum += Jc[i] * y[i];
-      qdot[c] = active_weight_[c] * (sum - alpha * gradient[c]);
-    }
+    detail::withFixedSize(m, [&](auto size) {
+      const int rows = decltype(size)::value > 0 ? decltype(size)::value : m;
+      for (int c : active_columns_) {
+        const double* Jc = J + c * stride;
+        double sum = 0.0;
+        for (int i = 0; i < rows; ++i)
+          sum += Jc[i] * y[i];
+        qdot[c] = active_weight_[c] * (sum - alpha * gradient[c]);
+      }
+    });
   }
 
   const Model& model_;

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -118,6 +119,41 @@ inline void gramLower(int m, const double* bt, Eigen::Index stride, Eigen::Index
 
 /// The sizes up to which factorLdlt and solveLdlt run a kernel compiled for that size.
 constexpr int kMaxFixedSize = 12;
+
+/// kernel(std::integral_constant<int, m>()) for 1 <= m <= kMaxFixedSize, so that loops over m
+/// rows compile for their size; kernel(std::integral_constant<int, 0>()) (size known at run time
+/// only) for other m.
+template <typename Kernel>
+inline void withFixedSize(int m, Kernel&& kernel) {
+  switch (m) {
+    case 1:
+      return kernel(std::integral_constant<int, 1>());
+    case 2:
+      return kernel(std::integral_constant<int, 2>());
+    case 3:
+      return kernel(std::integral_constant<int, 3>());
+    case 4:
+      return kernel(std::integral_constant<int, 4>());
+    case 5:
+      return kernel(std::integral_constant<int, 5>());
+    case 6:
+      return kernel(std::integral_constant<int, 6>());
+    case 7:
+      return kernel(std::integral_constant<int, 7>());
+    case 8:
+      return kernel(std::integral_constant<int, 8>());
+    case 9:
+      return kernel(std::integral_constant<int, 9>());
+    case 10:
+      return kernel(std::integral_constant<int, 10>());
+    case 11:
+      return kernel(std::integral_constant<int, 11>());
+    case 12:
+      return kernel(std::integral_constant<int, 12>());
+    default:
+      return kernel(std::integral_constant<int, 0>());
+  }
+}
 
 /// factorLdlt for m rows; same operations in the same order as the fixed-size kernels.
 inline bool factorLdltAnySize(int m, const double* A, double lambda2, double* F,
