@@ -26,18 +26,6 @@ inline Eigen::Matrix3d rodrigues(const Eigen::Vector3d& axis, double s, double c
   return R;
 }
 
-/// R_out = R_in * Rot(e_k, angle) from the angle's sine and cosine (for the axis -e_k, pass
-/// -sine): column k stays, the two after it (cyclically) span the turning plane and mix. 12
-/// products instead of a Rodrigues matrix and a 3 x 3 product. R_out may be R_in.
-template <typename In, typename Out>
-inline void turnAboutCoordinateAxis(const In& R_in, int k, double s, double c, Out&& R_out) {
-  const int i = k == 2 ? 0 : k + 1, l = k == 0 ? 2 : k - 1;
-  const Eigen::Vector3d ci = R_in.col(i), cl = R_in.col(l);
-  R_out.col(k) = R_in.col(k);
-  R_out.col(i) = c * ci + s * cl;
-  R_out.col(l) = c * cl - s * ci;
-}
-
 /// Exact tests (no tolerance): a shortcut taken on them must give the same result as the product.
 inline bool isExactlyIdentity(const Eigen::Isometry3d::ConstLinearPart& R) {
   return R(0, 0) == 1.0 && R(1, 1) == 1.0 && R(2, 2) == 1.0 && R(1, 0) == 0.0 && R(2, 0) == 0.0 &&
@@ -45,21 +33,6 @@ inline bool isExactlyIdentity(const Eigen::Isometry3d::ConstLinearPart& R) {
 }
 inline bool isExactlyZero(const Eigen::Isometry3d::ConstTranslationPart& t) {
   return t.x() == 0.0 && t.y() == 0.0 && t.z() == 0.0;
-}
-
-/// out <- parent * placement for rigid transforms, writing only the rotation and translation
-/// blocks (the last row of `out` stays (0 0 0 1)). An identity rotation or a zero offset in
-/// `placement`, common in URDF trees, is skipped: the result is the same, exactly.
-inline void composeRigid(const Eigen::Isometry3d& parent, const Eigen::Isometry3d& placement,
-                         Eigen::Isometry3d& out) {
-  if (isExactlyZero(placement.translation()))
-    out.translation() = parent.translation();
-  else
-    out.translation().noalias() = parent.linear() * placement.translation() + parent.translation();
-  if (isExactlyIdentity(placement.linear()))
-    out.linear() = parent.linear();
-  else
-    out.linear().noalias() = parent.linear() * placement.linear();
 }
 
 }  // namespace detail
@@ -86,34 +59,57 @@ inline void updateJointPositions(const Model& model, Data& data,
   sinCos(data.joint_position.data(), data.joint_sin.data(), data.joint_cos.data(), n);
 }
 
-/// The motion of joint j applied to `before`, the rotation of T_parent P_j (it may be the joint's
-/// own pose block): the world axis, the rotation and, for a prismatic joint, the translation.
-template <typename Before>
-inline void applyJointMotion(const Model& model, Data& data, int j, const Before& before) {
+// The poses are 4 x 4 column-major matrices with last row (0 0 0 1): a rotation column is four
+// doubles ending in 0 and the translation column ends in 1, so that whole columns are combined
+// in pairs of doubles (SSE2) and the last row stays exact.
+
+/// T <- P X for rigid transforms as 4 x 4 matrices, skipping an identity rotation or a zero
+/// offset of X (the result is the same, exactly).
+inline void composeColumns(const Eigen::Matrix4d& P, const Eigen::Matrix4d& X,
+                           bool identity_rotation, bool zero_offset, Eigen::Matrix4d& T) {
+  if (zero_offset)
+    T.col(3) = P.col(3);
+  else
+    T.col(3).noalias() = P * X.col(3);
+  if (identity_rotation)
+    T.leftCols<3>() = P.leftCols<3>();
+  else
+    T.leftCols<3>().noalias() = P.leftCols<3>() * X.topLeftCorner<3, 3>();
+}
+
+/// The motion of joint j applied to `before`, the matrix of T_parent P_j (it may be the joint's
+/// own pose): the world axis, the rotation and, for a prismatic joint, the translation. The
+/// translation column of the pose must already hold that of T_parent P_j.
+inline void applyJointMotion(const Model& model, Data& data, int j, const Eigen::Matrix4d& before) {
   const std::size_t u = static_cast<std::size_t>(j);
   const JointShortcut& shortcut = model.jointShortcuts()[u];
   const int k = shortcut.axis_index;
-  Eigen::Isometry3d& pose = data.joint_pose[u];
+  Eigen::Matrix4d& T = data.joint_pose[u].matrix();
   Eigen::Vector3d& world_axis = data.joint_axis[u];
   // The joint axis is invariant under its own rotation, so it is read before the motion.
   if (k < 0)
-    world_axis.noalias() = before * model.axes()[u];
+    world_axis.noalias() = before.topLeftCorner<3, 3>() * model.axes()[u];
   else if (shortcut.negative_axis)
-    world_axis = -before.col(k);
+    world_axis = -before.col(k).head<3>();
   else
-    world_axis = before.col(k);
-  auto R = pose.linear();
+    world_axis = before.col(k).head<3>();
   if (model.jointTypes()[u] == ElementaryJointType::Revolute) {
-    const double sine = data.joint_sin[j], c = data.joint_cos[j];
+    const double c = data.joint_cos[j];
     if (k >= 0) {
-      turnAboutCoordinateAxis(before, k, shortcut.negative_axis ? -sine : sine, c, R);
+      // Rot(e_k): column k stays, the two after it (cyclically) span the turning plane and mix.
+      const double s = shortcut.negative_axis ? -data.joint_sin[j] : data.joint_sin[j];
+      const int i = k == 2 ? 0 : k + 1, l = k == 0 ? 2 : k - 1;
+      const Eigen::Vector4d ci = before.col(i), cl = before.col(l);
+      T.col(k) = before.col(k);
+      T.col(i) = c * ci + s * cl;
+      T.col(l) = c * cl - s * ci;
     } else {
-      const Eigen::Matrix3d copy = before;
-      R.noalias() = copy * rodrigues(model.axes()[u], sine, c);
+      const Eigen::Matrix<double, 4, 3> copy = before.leftCols<3>();
+      T.leftCols<3>().noalias() = copy * rodrigues(model.axes()[u], data.joint_sin[j], c);
     }
   } else {
-    R = before;
-    pose.translation() += data.joint_position[j] * world_axis;
+    T.leftCols<3>() = before.leftCols<3>();
+    T.col(3).head<3>() += data.joint_position[j] * world_axis;
   }
 }
 
@@ -122,27 +118,26 @@ inline void applyJointMotion(const Model& model, Data& data, int j, const Before
 /// (no rotation in the placement) the parent's rotation is turned straight into the joint's.
 inline void updateJoint(const Model& model, Data& data, int j) {
   const std::size_t u = static_cast<std::size_t>(j);
-  const Eigen::Isometry3d& placement = model.placements()[u];
+  const Eigen::Matrix4d& placement = model.placements()[u].matrix();
   const JointShortcut& shortcut = model.jointShortcuts()[u];
-  Eigen::Isometry3d& pose = data.joint_pose[u];
+  Eigen::Matrix4d& T = data.joint_pose[u].matrix();
   const int p = model.parents()[u];
   if (p < 0) {
-    pose.translation() = placement.translation();
-    pose.linear() = placement.linear();
-    applyJointMotion(model, data, j, pose.linear());
+    T = placement;
+    applyJointMotion(model, data, j, T);
     return;
   }
-  const Eigen::Isometry3d& parent = data.joint_pose[static_cast<std::size_t>(p)];
-  if (shortcut.zero_offset)
-    pose.translation() = parent.translation();
-  else
-    pose.translation().noalias() = parent.linear() * placement.translation() + parent.translation();
+  const Eigen::Matrix4d& parent = data.joint_pose[static_cast<std::size_t>(p)].matrix();
   if (shortcut.identity_rotation) {
-    applyJointMotion(model, data, j, parent.linear());
+    if (shortcut.zero_offset)
+      T.col(3) = parent.col(3);
+    else
+      T.col(3).noalias() = parent * placement.col(3);
+    applyJointMotion(model, data, j, parent);
     return;
   }
-  pose.linear().noalias() = parent.linear() * placement.linear();
-  applyJointMotion(model, data, j, pose.linear());
+  composeColumns(parent, placement, false, shortcut.zero_offset, T);
+  applyJointMotion(model, data, j, T);
 }
 
 /// World pose of frame f from its parent joint's pose (already updated).
@@ -153,8 +148,10 @@ inline void updateFrame(const Model& model, Data& data, int f) {
     pose.linear() = frame.placement.linear();
     pose.translation() = frame.placement.translation();
   } else {
-    composeRigid(data.joint_pose[static_cast<std::size_t>(frame.parent_joint)], frame.placement,
-                 pose);
+    const Eigen::Matrix4d& X = frame.placement.matrix();
+    composeColumns(data.joint_pose[static_cast<std::size_t>(frame.parent_joint)].matrix(), X,
+                   isExactlyIdentity(frame.placement.linear()),
+                   isExactlyZero(frame.placement.translation()), pose.matrix());
   }
 }
 
