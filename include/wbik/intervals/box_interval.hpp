@@ -68,12 +68,14 @@ class BoxInterval : public VectorInterval {
 
   void slowDown(const Eigen::VectorXd& displacement,
                 Eigen::Ref<Eigen::VectorXd> step) const override {
-    // Per axis, the band is a fraction of that side's extent.
+    // Per axis, the band is a fraction of the extent of the side the step goes to. Selected
+    // without a branch: the sign of a step changes unpredictably from step to step.
+    const double band = slowDownBand();
     for (Eigen::Index i = 0; i < step.size(); ++i) {
-      if (step[i] > 0.0)
-        step[i] *= slowDownFactor(upper_[i] - displacement[i], slowDownBand() * upper_[i]);
-      else if (step[i] < 0.0)
-        step[i] *= slowDownFactor(displacement[i] - lower_[i], -slowDownBand() * lower_[i]);
+      const bool up = step[i] > 0.0;
+      const double remaining = up ? upper_[i] - displacement[i] : displacement[i] - lower_[i];
+      const double extent = up ? upper_[i] : -lower_[i];
+      step[i] *= slowDownFactor(remaining, band * extent);
     }
   }
 

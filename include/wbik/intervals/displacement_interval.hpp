@@ -59,9 +59,11 @@ class DisplacementInterval : public Interval {
   /// Scale in [0, 1] for a step toward a boundary that is `remaining` away, inside a band of
   /// width `band_width`. Linear, so the distance to the boundary decays geometrically.
   static double slowDownFactor(double remaining, double band_width) {
-    // Also covers an empty band and an infinite one (an unbounded axis: inf >= inf).
-    if (!(band_width > 0.0) || remaining >= band_width) return 1.0;
-    return remaining > 0.0 ? remaining / band_width : 0.0;
+    if (!(band_width > 0.0)) return 1.0;  // no band on this side (zero extent)
+    // min(max(remaining, 0) / band, 1) as selects, not branches; an infinite band (an unbounded
+    // axis) has an infinite remaining distance, inf / inf is NaN and gives 1 too.
+    const double fraction = (remaining > 0.0 ? remaining : 0.0) / band_width;
+    return fraction < 1.0 ? fraction : 1.0;
   }
 
  private:
