@@ -580,7 +580,9 @@ double maxAbs(const Eigen::MatrixXd& m) {
 // differences of forward kinematics:
 //   pointJacobian of an offset point, rotationJacobian (world angular velocity from the log of
 //   R(q + h e_i) R(q)^T), both halves of frameJacobian, and expressInFrame of the point and
-//   rotation Jacobians (in the frame's own axes and in another frame's axes).
+//   rotation Jacobians (in the frame's own axes and in another frame's axes), and
+//   addPointJacobianDifference of the offset point minus a point on another frame (paths that
+//   share their root side, or not at all).
 // Also checks that columns of coordinates off the frame's path to the root are exactly zero,
 // whatever the output held before, and that such coordinates indeed leave the frame in place.
 void expectJacobiansMatchFiniteDifferences(const wbik::Model& model, unsigned seed,
@@ -589,11 +591,13 @@ void expectJacobiansMatchFiniteDifferences(const wbik::Model& model, unsigned se
   const int nf = model.numFrames();
   std::mt19937 rng(seed);
   wbik::Data data(model), scratch(model);
-  const Vector3d offset(0.07, -0.04, 0.12);
+  const Vector3d offset(0.07, -0.04, 0.12), other_offset(-0.03, 0.05, 0.02);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   Eigen::Matrix3Xd Jp(3, nv), Jr(3, nv);
   Eigen::Matrix<double, 6, Eigen::Dynamic> J6(6, nv);
-  Worst point, rotation, frame_linear, frame_angular, local_point, local_rotation, other_point;
+  Eigen::Matrix3Xd Jd(3, nv);
+  Worst point, rotation, frame_linear, frame_angular, local_point, local_rotation, other_point,
+      difference;
   long off_path_nonzero = 0, off_path_moving = 0;
   std::string first_off_path;
 
@@ -604,17 +608,19 @@ void expectJacobiansMatchFiniteDifferences(const wbik::Model& model, unsigned se
       const std::size_t uf = static_cast<std::size_t>(f);
       const std::string& name = model.frame(f).name;
       const Matrix3d R0 = data.frame_pose[uf].linear();
-      const Matrix3d Rg = data.frame_pose[static_cast<std::size_t>((f + 1) % nf)].linear();
+      const std::size_t ug = static_cast<std::size_t>((f + 1) % nf);
+      const Matrix3d Rg = data.frame_pose[ug].linear();
       auto kinematics = [&](const Eigen::VectorXd& x) {
         wbik::forwardKinematics(model, scratch, x);
         const Isometry3d& T = scratch.frame_pose[uf];
-        Eigen::VectorXd out(18);
+        Eigen::VectorXd out(21);
         out.segment<3>(0) = T * offset;
         out.segment<3>(3) = T.translation();
         out.segment<3>(6) = rotationVector(T.linear() * R0.transpose());  // world angular velocity
         out.segment<3>(9) = R0.transpose() * (T * offset);
         out.segment<3>(12) = rotationVector(R0.transpose() * T.linear());  // body angular velocity
         out.segment<3>(15) = Rg.transpose() * (T * offset);
+        out.segment<3>(18) = T * offset - scratch.frame_pose[ug] * other_offset;
         return out;
       };
       const Eigen::MatrixXd fd = wbik_test::finiteDifferenceJacobian(kinematics, q);
@@ -640,6 +646,12 @@ void expectJacobiansMatchFiniteDifferences(const wbik::Model& model, unsigned se
       wbik::expressInFrame(Rg, local);
       other_point.update(maxAbs(local - fd.middleRows(15, 3)), k, name);
 
+      Jd.setZero();
+      wbik::addPointJacobianDifference(
+          model, data, wbik::splitPaths(model, f, static_cast<int>(ug)),
+          data.frame_pose[uf] * offset, data.frame_pose[ug] * other_offset, Jd);
+      difference.update(maxAbs(Jd - fd.middleRows(18, 3)), k, name);
+
       std::vector<bool> on_path(static_cast<std::size_t>(nv), false);
       for (int j = model.frame(f).parent_joint; j >= 0;
            j = model.parents()[static_cast<std::size_t>(j)])
@@ -651,7 +663,7 @@ void expectJacobiansMatchFiniteDifferences(const wbik::Model& model, unsigned se
         if (nonzero && off_path_nonzero++ == 0)
           first_off_path = "frame '" + name + "', coordinate '" +
                            model.dofNames()[static_cast<std::size_t>(c)] + "'";
-        if (!(fd.col(c).array() == 0.0).all()) ++off_path_moving;
+        if (!(fd.col(c).head(18).array() == 0.0).all()) ++off_path_moving;  // not the difference
       }
     }
   }
@@ -665,13 +677,14 @@ void expectJacobiansMatchFiniteDifferences(const wbik::Model& model, unsigned se
       << "expressInFrame (rotation, own axes) at " << local_rotation.where;
   EXPECT_LT(other_point.error, tol)
       << "expressInFrame (point, other frame's axes) at " << other_point.where;
+  EXPECT_LT(difference.error, tol) << "addPointJacobianDifference at " << difference.where;
   EXPECT_EQ(off_path_nonzero, 0) << "non-zero column off the path to the root, first: "
                                  << first_off_path;
   EXPECT_EQ(off_path_moving, 0) << "a coordinate off the path moved the frame";
   std::ostringstream summary;
   summary << point.error << " " << rotation.error << " " << frame_linear.error << " "
           << frame_angular.error << " " << local_point.error << " " << local_rotation.error << " "
-          << other_point.error;
+          << other_point.error << " " << difference.error;
   ::testing::Test::RecordProperty("max_errors", summary.str());
 }
 
@@ -762,6 +775,46 @@ TEST(Jacobians, AsimoHandsDependOnlyOnTheirOwnArmAndTheTrunk) {
       }
     }
   }
+}
+
+TEST(SplitPaths, OfBothHandsAreTheArmsAndTheTrunkThatTheyShare) {
+  const wbik::Model& model = wbik_test::asimo();
+  const int left = model.frameIndex("l_hand_ref"), right = model.frameIndex("r_hand_ref");
+  const wbik::SplitPaths paths = wbik::splitPaths(model, left, right);
+  auto path = [&](int frame) {
+    std::set<int> joints;
+    for (int j = model.frame(frame).parent_joint; j >= 0;
+         j = model.parents()[static_cast<std::size_t>(j)])
+      joints.insert(j);
+    return joints;
+  };
+  const std::set<int> first(paths.first.begin(), paths.first.end());
+  const std::set<int> second(paths.second.begin(), paths.second.end());
+  const std::set<int> shared(paths.shared.begin(), paths.shared.end());
+  ASSERT_FALSE(first.empty());
+  ASSERT_FALSE(second.empty());
+  ASSERT_FALSE(shared.empty());
+  std::set<int> left_path = first, right_path = second;
+  left_path.insert(shared.begin(), shared.end());
+  right_path.insert(shared.begin(), shared.end());
+  EXPECT_EQ(left_path, path(left));
+  EXPECT_EQ(right_path, path(right));
+  for (int j : shared) {
+    EXPECT_EQ(first.count(j), 0u);
+    EXPECT_EQ(second.count(j), 0u);
+  }
+  for (int j : first)
+    EXPECT_EQ(model.dofNames()[static_cast<std::size_t>(
+                  model.jointDofs()[static_cast<std::size_t>(j)])][0],
+              'l');
+  for (int j : second)
+    EXPECT_EQ(model.dofNames()[static_cast<std::size_t>(
+                  model.jointDofs()[static_cast<std::size_t>(j)])][0],
+              'r');
+  // A frame with itself: every joint of its path is shared.
+  const wbik::SplitPaths same = wbik::splitPaths(model, left, left);
+  EXPECT_TRUE(same.first.empty() && same.second.empty());
+  EXPECT_EQ(std::set<int>(same.shared.begin(), same.shared.end()), path(left));
 }
 
 TEST(Jacobians, ColumnsFollowTheKinematicTreeOfTheMimicModel) {

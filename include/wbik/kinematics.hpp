@@ -250,6 +250,57 @@ inline void addPointJacobian(const Model& model, const Data& data, int frame,
   });
 }
 
+/// The joints on the paths from two frames to the root, split where the paths meet: those on the
+/// first path only, on the second only, and on both (toward the root). Built once, at set-up.
+struct SplitPaths {
+  std::vector<int> first, second, shared;
+};
+
+inline SplitPaths splitPaths(const Model& model, int frame_a, int frame_b) {
+  const std::size_t n = static_cast<std::size_t>(model.numJoints());
+  std::vector<bool> on_a(n, false), on_b(n, false);
+  detail::forEachJointOnPath(model, frame_a, [&](std::size_t u) { on_a[u] = true; });
+  detail::forEachJointOnPath(model, frame_b, [&](std::size_t u) { on_b[u] = true; });
+  SplitPaths paths;
+  for (std::size_t u = 0; u < n; ++u) {
+    const int j = static_cast<int>(u);
+    if (on_a[u] && on_b[u])
+      paths.shared.push_back(j);
+    else if (on_a[u])
+      paths.first.push_back(j);
+    else if (on_b[u])
+      paths.second.push_back(j);
+  }
+  return paths;
+}
+
+/// J += J_a - J_b, the world-frame translational Jacobians of the world point p_a fixed to the
+/// first frame of `paths` and p_b fixed to the second. A joint on both paths moves both points:
+/// its column is a x (p_a - p_b) for a revolute joint, zero for a prismatic one, found once.
+inline void addPointJacobianDifference(const Model& model, const Data& data,
+                                       const SplitPaths& paths, const Eigen::Vector3d& p_a,
+                                       const Eigen::Vector3d& p_b, Eigen::Ref<Eigen::Matrix3Xd> J) {
+  const auto add = [&](int j, const Eigen::Vector3d& p, double scale) {
+    const std::size_t u = static_cast<std::size_t>(j);
+    const Eigen::Vector3d& a = data.joint_axis[u];
+    const double s = scale * model.mimicMultipliers()[u];
+    if (model.jointTypes()[u] == ElementaryJointType::Revolute)
+      J.col(model.jointDofs()[u]) += s * a.cross(p - data.joint_pose[u].translation());
+    else
+      J.col(model.jointDofs()[u]) += s * a;
+  };
+  for (int j : paths.first)
+    add(j, p_a, 1.0);
+  for (int j : paths.second)
+    add(j, p_b, -1.0);
+  const Eigen::Vector3d d = p_a - p_b;
+  for (int j : paths.shared) {
+    const std::size_t u = static_cast<std::size_t>(j);
+    if (model.jointTypes()[u] == ElementaryJointType::Revolute)
+      J.col(model.jointDofs()[u]) += model.mimicMultipliers()[u] * data.joint_axis[u].cross(d);
+  }
+}
+
 /// World-frame translational Jacobian (3 x nv) of the point `point` given in frame `frame`'s
 /// coordinates and fixed to it. Writes every column: zero off the frame's path to the root.
 inline void pointJacobian(const Model& model, const Data& data, int frame,

@@ -59,6 +59,7 @@ class RelativePositionTask : public VectorTask {
   Eigen::Vector3d point_b_, point_g_;
   Axes axes_;
   std::array<int, 3> rows_;
+  SplitPaths paths_;                      // of frame b and frame g
   Eigen::Matrix3Xd world_jacobian_;       // J_b - J_g in world coordinates
   Eigen::Matrix3Xd projection_rotation_;  // J_Rf, world angular velocity of f
 };
@@ -76,6 +77,7 @@ inline RelativePositionTask::RelativePositionTask(const Model& model, std::strin
       point_g_(point_g),
       axes_(axes),
       rows_(axes.indices()),
+      paths_(splitPaths(model, frame_b_, frame_g_)),
       world_jacobian_(Eigen::Matrix3Xd::Zero(3, model.nv())),
       projection_rotation_(Eigen::Matrix3Xd::Zero(3, model.nv())) {
   if (!point_b.allFinite() || !point_g.allFinite())
@@ -84,15 +86,16 @@ inline RelativePositionTask::RelativePositionTask(const Model& model, std::strin
 
 inline void RelativePositionTask::update(const Model& model, const Data& data,
                                          Eigen::Ref<Eigen::MatrixXd> jacobian) {
-  Eigen::Vector3d d = framePoint(data, frame_b_, point_b_) - framePoint(data, frame_g_, point_g_);
+  const Eigen::Vector3d p_b = framePoint(data, frame_b_, point_b_);
+  const Eigen::Vector3d p_g = framePoint(data, frame_g_, point_g_);
+  Eigen::Vector3d d = p_b - p_g;
   // Eq. 6, J_b - J_g, accumulated: straight into the task's rows for all axes in world
   // coordinates, else into a world Jacobian that is projected and whose rows are picked below.
   const bool direct = projection_frame_ < 0 && axes_ == Axes::all();
   Eigen::Ref<Eigen::Matrix3Xd> J = direct ? Eigen::Ref<Eigen::Matrix3Xd>(jacobian.topRows<3>())
                                           : Eigen::Ref<Eigen::Matrix3Xd>(world_jacobian_);
   J.setZero();
-  addPointJacobian(model, data, frame_b_, point_b_, 1.0, J);
-  addPointJacobian(model, data, frame_g_, point_g_, -1.0, J);
+  addPointJacobianDifference(model, data, paths_, p_b, p_g, J);
   if (direct) {
     value_ = d;
     return;
