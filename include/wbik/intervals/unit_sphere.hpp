@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "wbik/detail/atan2.hpp"
 #include "wbik/detail/sincos.hpp"
 
 namespace wbik {
@@ -15,7 +16,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 /// Angle in [0, pi] between two unit vectors; atan2 keeps it accurate near 0 and pi.
 inline double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b));
+  return detail::atan2(a.cross(b).norm(), a.dot(b));
 }
 
 /// Rotation of `v` about the unit `axis` by `angle` (Rodrigues' formula).
@@ -53,7 +54,7 @@ inline Eigen::Vector3d rotateMinimally(const Eigen::Vector3d& from, const Eigen:
   if (sine < 1e-200) return cosine > 0.0 ? v : rotateAbout(anyPerpendicular(from), kPi, v);
   // The axis is perpendicular to `from` up to rounding; re-projecting keeps from -> to exact.
   const Eigen::Vector3d unit_axis = (axis - axis.dot(from) * from).normalized();
-  return rotateAbout(unit_axis, std::atan2(sine, cosine), v);
+  return rotateAbout(unit_axis, detail::atan2(sine, cosine), v);
 }
 
 }  // namespace unit_sphere

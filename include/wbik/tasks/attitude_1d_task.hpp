@@ -15,6 +15,7 @@
 #include <string>
 #include <string_view>
 
+#include "wbik/detail/atan2.hpp"
 #include "wbik/kinematics.hpp"
 #include "wbik/task.hpp"
 #include "wbik/tasks/attitude_geometry.hpp"
@@ -176,7 +177,7 @@ inline void Attitude1DTask::update(const Model& model, const Data& data,
 
   const Eigen::Vector3d e_cross_a = e.cross(a);
   const double sine = e_cross_a.norm();
-  const double phi = std::atan2(sine, e.dot(a));
+  const double phi = detail::atan2(sine, e.dot(a));
   value_[0] = phi;
   weight_ = poleWeightAt(std::min(phi, kPi - phi));
   const double w = weight_;

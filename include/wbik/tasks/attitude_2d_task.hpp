@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "wbik/detail/atan2.hpp"
 #include "wbik/kinematics.hpp"
 #include "wbik/task.hpp"
 #include "wbik/tasks/attitude_geometry.hpp"
@@ -61,7 +62,7 @@ class Attitude2DTask : public AxisTask {
   int frame() const { return frame_; }
   const Eigen::Vector3d& bodyAxis() const { return body_axis_; }
   /// phi of the last update(), in [0, pi].
-  double angle() const { return std::atan2(sine_, cosine_); }
+  double angle() const { return detail::atan2(sine_, cosine_); }
   AxisAlignment alignment() const { return alignment_; }
   const Attitude2DOptions& options() const { return options_; }
 
@@ -141,9 +142,9 @@ inline void Attitude2DTask::error(Eigen::Ref<Eigen::VectorXd> error) const {
   } else if (!regular) {
     // Any axis orthogonal to a_g turns it onto a_cmd: the one update() chose, the aux y axis.
     error[0] = 0.0;
-    error[1] = std::atan2(sine, cosine);
+    error[1] = detail::atan2(sine, cosine);
   } else {
-    const Eigen::Vector3d rotation = (std::atan2(sine, cosine) / sine) * cross;
+    const Eigen::Vector3d rotation = (detail::atan2(sine, cosine) / sine) * cross;
     error[0] = aux_.row(0).dot(rotation);
     error[1] = aux_.row(1).dot(rotation);
   }

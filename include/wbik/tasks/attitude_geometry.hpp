@@ -10,6 +10,7 @@
 #include <string>
 
 #include "wbik/data.hpp"
+#include "wbik/detail/atan2.hpp"
 #include "wbik/model.hpp"
 
 namespace wbik {
@@ -34,7 +35,7 @@ inline Eigen::Vector3d unitOrThrow(const Eigen::Vector3d& v, const std::string& 
 /// The angle between unit vectors a and b in [0, pi]; atan2 keeps full accuracy near 0 and pi,
 /// exactly where acos(a.b) loses half of the digits.
 inline double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b));
+  return detail::atan2(a.cross(b).norm(), a.dot(b));
 }
 
 /// `angle` moved into (-pi, pi] by whole turns.
