@@ -43,9 +43,11 @@ inline void sinCosScalar(double x, double& s, double& c) {
   const double kd = std::nearbyint(x * kTwoOverPi);
   const double r = ((x - kd * kPio2a) - kd * kPio2b) - kd * kPio2c;
   const double z = r * r;
-  const double ps = kS3 + z * (kS5 + z * (kS7 + z * (kS9 + z * (kS11 + z * (kS13 + z * kS15)))));
+  // Estrin's scheme: pairs of terms first, then z^2 and z^4, as the vector path does.
+  const double z2 = z * z, z4 = z2 * z2;
+  const double ps = ((kS3 + z * kS5) + z2 * (kS7 + z * kS9)) + z4 * ((kS11 + z * kS13) + z2 * kS15);
   const double pc =
-      kC2 + z * (kC4 + z * (kC6 + z * (kC8 + z * (kC10 + z * (kC12 + z * (kC14 + z * kC16))))));
+      ((kC2 + z * kC4) + z2 * (kC6 + z * kC8)) + z4 * ((kC10 + z * kC12) + z2 * (kC14 + z * kC16));
   const double sr = r + r * (z * ps);
   const double cr = 1.0 + z * pc;
   const int quadrant = static_cast<int>(static_cast<std::int64_t>(kd) & 3);
@@ -65,41 +67,97 @@ inline void sinCosScalar(double x, double& s, double& c) {
   }
 }
 
+#if defined(__SSE2__)
+namespace sincos_constants {
+// The constants of the vector path, each twice: an aligned pair is an operand of mulpd / addpd
+// straight from memory, where _mm_set1_pd would cost a load and a shuffle per use.
+alignas(16) inline constexpr double kPairs[][2] = {{kTwoOverPi, kTwoOverPi},
+                                                   {kPio2a, kPio2a},
+                                                   {kPio2b, kPio2b},
+                                                   {kPio2c, kPio2c},
+                                                   {kS15, kS15},
+                                                   {kS13, kS13},
+                                                   {kS11, kS11},
+                                                   {kS9, kS9},
+                                                   {kS7, kS7},
+                                                   {kS5, kS5},
+                                                   {kS3, kS3},
+                                                   {kC16, kC16},
+                                                   {kC14, kC14},
+                                                   {kC12, kC12},
+                                                   {kC10, kC10},
+                                                   {kC8, kC8},
+                                                   {kC6, kC6},
+                                                   {kC4, kC4},
+                                                   {kC2, kC2},
+                                                   {1.0, 1.0}};
+enum PairIndex : int {
+  kTwoOverPiPair,
+  kPio2aPair,
+  kPio2bPair,
+  kPio2cPair,
+  kS15Pair,
+  kS13Pair,
+  kS11Pair,
+  kS9Pair,
+  kS7Pair,
+  kS5Pair,
+  kS3Pair,
+  kC16Pair,
+  kC14Pair,
+  kC12Pair,
+  kC10Pair,
+  kC8Pair,
+  kC6Pair,
+  kC4Pair,
+  kC2Pair,
+  kOnePair
+};
+}  // namespace sincos_constants
+#endif
+
 /// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n.
 inline void sinCos(const double* x, double* s, double* c, int n) {
   int i = 0;
 #if defined(__SSE2__)
   using namespace sincos_constants;
+  const auto pair = [](int k) { return _mm_load_pd(kPairs[k]); };
   const __m128d largest = _mm_set1_pd(kLargest);
   const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffff));
   const __m128d sign_mask = _mm_castsi128_pd(_mm_set1_epi64x(INT64_MIN));
   const __m128i one = _mm_set1_epi32(1);
-  for (; i + 2 <= n; i += 2) {
-    const __m128d xv = _mm_loadu_pd(x + i);
+  // Pairs; an odd last angle fills both lanes and only the low one is stored.
+  for (; i < n; i += 2) {
+    const bool full = i + 1 < n;
+    const __m128d xv = full ? _mm_loadu_pd(x + i) : _mm_load1_pd(x + i);
     // Both in range (a NaN compares false): else the scalar path takes them.
     if (_mm_movemask_pd(_mm_cmple_pd(_mm_and_pd(xv, abs_mask), largest)) != 3) {
       sinCosScalar(x[i], s[i], c[i]);
-      sinCosScalar(x[i + 1], s[i + 1], c[i + 1]);
+      if (full) sinCosScalar(x[i + 1], s[i + 1], c[i + 1]);
       continue;
     }
     // Round to nearest, as std::nearbyint in the default rounding mode.
-    const __m128i k32 = _mm_cvtpd_epi32(_mm_mul_pd(xv, _mm_set1_pd(kTwoOverPi)));
+    const __m128i k32 = _mm_cvtpd_epi32(_mm_mul_pd(xv, pair(kTwoOverPiPair)));
     const __m128d kd = _mm_cvtepi32_pd(k32);
-    __m128d r = _mm_sub_pd(xv, _mm_mul_pd(kd, _mm_set1_pd(kPio2a)));
-    r = _mm_sub_pd(r, _mm_mul_pd(kd, _mm_set1_pd(kPio2b)));
-    r = _mm_sub_pd(r, _mm_mul_pd(kd, _mm_set1_pd(kPio2c)));
+    __m128d r = _mm_sub_pd(xv, _mm_mul_pd(kd, pair(kPio2aPair)));
+    r = _mm_sub_pd(r, _mm_mul_pd(kd, pair(kPio2bPair)));
+    r = _mm_sub_pd(r, _mm_mul_pd(kd, pair(kPio2cPair)));
     const __m128d z = _mm_mul_pd(r, r);
-    auto step = [&z](__m128d p, double coefficient) {
-      return _mm_add_pd(_mm_set1_pd(coefficient), _mm_mul_pd(z, p));
+    // Estrin's scheme, as the scalar path: the chain of dependent operations is half as long as
+    // Horner's, and it is the chain that bounds how many angles are in flight at once.
+    const __m128d z2 = _mm_mul_pd(z, z), z4 = _mm_mul_pd(z2, z2);
+    const auto linear = [&z, &pair](int k0, int k1) {  // c_k0 + z c_k1
+      return _mm_add_pd(pair(k0), _mm_mul_pd(z, pair(k1)));
     };
-    __m128d ps = _mm_set1_pd(kS15);
-    ps = step(ps, kS13), ps = step(ps, kS11), ps = step(ps, kS9);
-    ps = step(ps, kS7), ps = step(ps, kS5), ps = step(ps, kS3);
-    __m128d pc = _mm_set1_pd(kC16);
-    pc = step(pc, kC14), pc = step(pc, kC12), pc = step(pc, kC10);
-    pc = step(pc, kC8), pc = step(pc, kC6), pc = step(pc, kC4), pc = step(pc, kC2);
+    const auto combine = [](__m128d low, __m128d w, __m128d high) {  // low + w high
+      return _mm_add_pd(low, _mm_mul_pd(w, high));
+    };
+    const __m128d ps = combine(combine(linear(kS3Pair, kS5Pair), z2, linear(kS7Pair, kS9Pair)), z4,
+                               combine(linear(kS11Pair, kS13Pair), z2, pair(kS15Pair)));
+    const __m128d pc = combine(combine(linear(kC2Pair, kC4Pair), z2, linear(kC6Pair, kC8Pair)), z4,
+                               combine(linear(kC10Pair, kC12Pair), z2, linear(kC14Pair, kC16Pair)));
     const __m128d sr = _mm_add_pd(r, _mm_mul_pd(r, _mm_mul_pd(z, ps)));
-    const __m128d cr = _mm_add_pd(_mm_set1_pd(1.0), _mm_mul_pd(z, pc));
+    const __m128d cr = _mm_add_pd(pair(kOnePair), _mm_mul_pd(z, pc));
     // The quadrant k mod 4 of each lane, widened to 64 bits: odd swaps sin and cos, bit 1 of k
     // (of k + 1) is the sign of sin (of cos).
     const __m128i k64 = _mm_shuffle_epi32(k32, _MM_SHUFFLE(1, 1, 0, 0));
@@ -109,12 +167,18 @@ inline void sinCos(const double* x, double* s, double* c, int n) {
         _mm_castsi128_pd(_mm_slli_epi64(_mm_add_epi64(k64, _mm_set1_epi64x(1)), 62)), sign_mask);
     const __m128d sv = _mm_or_pd(_mm_and_pd(swap, cr), _mm_andnot_pd(swap, sr));
     const __m128d cv = _mm_or_pd(_mm_and_pd(swap, sr), _mm_andnot_pd(swap, cr));
-    _mm_storeu_pd(s + i, _mm_xor_pd(sv, sin_sign));
-    _mm_storeu_pd(c + i, _mm_xor_pd(cv, cos_sign));
+    if (full) {
+      _mm_storeu_pd(s + i, _mm_xor_pd(sv, sin_sign));
+      _mm_storeu_pd(c + i, _mm_xor_pd(cv, cos_sign));
+    } else {
+      _mm_store_sd(s + i, _mm_xor_pd(sv, sin_sign));
+      _mm_store_sd(c + i, _mm_xor_pd(cv, cos_sign));
+    }
   }
-#endif
+#else
   for (; i < n; ++i)
     sinCosScalar(x[i], s[i], c[i]);
+#endif
 }
 
 }  // namespace detail
