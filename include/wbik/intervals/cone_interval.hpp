@@ -5,6 +5,7 @@
 // is put back on its rim (eq. 12-13). Both updates are exact rotations, so a_cmd stays unit.
 
 #include <Eigen/Core>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -49,8 +50,10 @@ class ConeInterval : public DisplacementInterval {
       Eigen::Vector3d step = rotation.cross(command_);  // eq. 11, tangent to the sphere at a_cmd
       if (!step.allFinite()) step.setZero();
       if (slowDownBand() > 0.0) slowDown(step);
-      const double length = step.norm();
-      if (length > maxStep()) step *= maxStep() / length;
+      if (maxStep() < std::numeric_limits<double>::infinity()) {  // no square root otherwise
+        const double length = step.norm();
+        if (length > maxStep()) step *= maxStep() / length;
+      }
       const Eigen::Vector3d previous = command_;
       command_ = unit_sphere::greatCircleStep(command_, step);
       clip(previous, step);
@@ -73,6 +76,7 @@ class ConeInterval : public DisplacementInterval {
       throw std::invalid_argument("ConeInterval: max angle must be in [0, pi], got " +
                                   std::to_string(max_angle));
     max_angle_ = max_angle;
+    detail::sinCosScalar(max_angle, sin_max_angle_, cos_max_angle_);
     if (task_ != nullptr) clip(command_, Eigen::Vector3d::Zero());
   }
 
@@ -107,7 +111,10 @@ class ConeInterval : public DisplacementInterval {
   /// to a_ref, a_rot has no direction; the side of the previous axis, then that of the motion,
   /// then any side is taken.
   void clip(const Eigen::Vector3d& previous, const Eigen::Vector3d& motion) {
-    if (max_angle_ >= unit_sphere::kPi || angleToReference() <= max_angle_) return;
+    if (max_angle_ >= unit_sphere::kPi) return;
+    // Inside when cos(angle) >= cos(phi_max), cos falling on [0, pi]: no atan2. The cosine's
+    // rounding (1e-16) moves the rim by 1e-16 / sin(phi_max), far below any cone in use.
+    if (max_angle_ > 0.0 && command_.dot(reference_) >= cos_max_angle_) return;
     if (max_angle_ == 0.0) {
       command_ = reference_;
       return;
@@ -125,8 +132,13 @@ class ConeInterval : public DisplacementInterval {
     }
     // Rounding leaves a_rot slightly off perpendicular to a_ref, which would shorten the angle.
     rotation_axis -= rotation_axis.dot(reference_) * reference_;
-    command_ =
-        unit_sphere::rotateAbout(rotation_axis.normalized(), max_angle_, reference_).normalized();
+    command_ = unit_sphere::rotateAbout(rotation_axis.normalized(), sin_max_angle_, cos_max_angle_,
+                                        reference_)
+                   .normalized();
+    // On the rim by construction: the next slow-down reads its angle without another atan2.
+    angle_ = max_angle_;
+    angle_command_ = command_;
+    angle_reference_ = reference_;
   }
 
   /// The angle between a_ref and a_cmd, measured once per pair of axes: the clip of one step and
@@ -141,7 +153,7 @@ class ConeInterval : public DisplacementInterval {
   }
 
   AxisTask* task_ = nullptr;
-  double max_angle_ = 0.0;
+  double max_angle_ = 0.0, sin_max_angle_ = 0.0, cos_max_angle_ = 1.0;
   double angle_ = 0.0;
   Eigen::Vector3d angle_command_ = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d angle_reference_ = Eigen::Vector3d::UnitZ();

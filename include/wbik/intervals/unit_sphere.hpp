@@ -19,12 +19,18 @@ inline double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return detail::atan2(a.cross(b).norm(), a.dot(b));
 }
 
-/// Rotation of `v` about the unit `axis` by `angle` (Rodrigues' formula).
+/// Rotation of `v` about the unit `axis` by the angle of sine s and cosine c (Rodrigues).
+inline Eigen::Vector3d rotateAbout(const Eigen::Vector3d& axis, double s, double c,
+                                   const Eigen::Vector3d& v) {
+  return c * v + s * axis.cross(v) + ((1.0 - c) * axis.dot(v)) * axis;
+}
+
+/// Rotation of `v` about the unit `axis` by `angle`.
 inline Eigen::Vector3d rotateAbout(const Eigen::Vector3d& axis, double angle,
                                    const Eigen::Vector3d& v) {
   double s = 0.0, c = 1.0;
   detail::sinCosScalar(angle, s, c);
-  return c * v + s * axis.cross(v) + ((1.0 - c) * axis.dot(v)) * axis;
+  return rotateAbout(axis, s, c, v);
 }
 
 /// A unit vector perpendicular to the unit `u`, built from the axis least aligned with it.

@@ -5,6 +5,7 @@
 // and the task's command is set to x_ref + x_disp.
 
 #include <Eigen/Core>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -40,8 +41,10 @@ class VectorInterval : public DisplacementInterval {
     step_ = -stepWidth() * task_gradient.head(step_.size());  // eq. 10
     if (!step_.allFinite()) step_.setZero();
     if (slowDownBand() > 0.0) slowDown(displacement_, step_);
-    const double length = step_.norm();
-    if (length > maxStep()) step_ *= maxStep() / length;
+    if (maxStep() < std::numeric_limits<double>::infinity()) {  // no square root otherwise
+      const double length = step_.norm();
+      if (length > maxStep()) step_ *= maxStep() / length;
+    }
     displacement_ += step_;
     clip(displacement_);
     writeCommand();
