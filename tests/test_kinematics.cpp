@@ -647,9 +647,9 @@ void expectJacobiansMatchFiniteDifferences(const wbik::Model& model, unsigned se
       other_point.update(maxAbs(local - fd.middleRows(15, 3)), k, name);
 
       Jd.setZero();
-      wbik::addPointJacobianDifference(
-          model, data, wbik::splitPaths(model, f, static_cast<int>(ug)),
-          data.frame_pose[uf] * offset, data.frame_pose[ug] * other_offset, Jd);
+      wbik::addPointJacobianDifference(data, wbik::splitPaths(model, f, static_cast<int>(ug)),
+                                       data.frame_pose[uf] * offset,
+                                       data.frame_pose[ug] * other_offset, Jd);
       difference.update(maxAbs(Jd - fd.middleRows(18, 3)), k, name);
 
       std::vector<bool> on_path(static_cast<std::size_t>(nv), false);
@@ -788,9 +788,14 @@ TEST(SplitPaths, OfBothHandsAreTheArmsAndTheTrunkThatTheyShare) {
       joints.insert(j);
     return joints;
   };
-  const std::set<int> first(paths.first.begin(), paths.first.end());
-  const std::set<int> second(paths.second.begin(), paths.second.end());
-  const std::set<int> shared(paths.shared.begin(), paths.shared.end());
+  auto joints = [](const wbik::JointPath& p) {
+    std::set<int> out;
+    for (const wbik::JointPath::Joint& joint : p.joints())
+      out.insert(static_cast<int>(joint.joint));
+    return out;
+  };
+  const std::set<int> first = joints(paths.first), second = joints(paths.second),
+                      shared = joints(paths.shared);
   ASSERT_FALSE(first.empty());
   ASSERT_FALSE(second.empty());
   ASSERT_FALSE(shared.empty());
@@ -814,7 +819,39 @@ TEST(SplitPaths, OfBothHandsAreTheArmsAndTheTrunkThatTheyShare) {
   // A frame with itself: every joint of its path is shared.
   const wbik::SplitPaths same = wbik::splitPaths(model, left, left);
   EXPECT_TRUE(same.first.empty() && same.second.empty());
-  EXPECT_EQ(std::set<int>(same.shared.begin(), same.shared.end()), path(left));
+  EXPECT_EQ(joints(same.shared), path(left));
+}
+
+TEST(JointPath, HoldsEachJointOfTheFramesPathWithItsColumnMultiplierAndType) {
+  const wbik::Model mimic = MimicModel::build();
+  for (const wbik::Model* model : {&wbik_test::asimo(), &mimic}) {
+    wbik::Data data(*model);
+    std::mt19937 rng(113);
+    wbik::forwardKinematics(*model, data, wbik_test::randomConfiguration(*model, rng));
+    Eigen::Matrix<double, 2, 3> D;
+    D << 0.3, -0.2, 0.9, 0.1, 0.7, -0.4;
+    for (int f = 0; f < model->numFrames(); ++f) {
+      const wbik::JointPath path(*model, f);
+      std::vector<std::size_t> expected;
+      for (int j = model->frame(f).parent_joint; j >= 0;
+           j = model->parents()[static_cast<std::size_t>(j)])
+        expected.push_back(static_cast<std::size_t>(j));
+      ASSERT_EQ(path.joints().size(), expected.size()) << model->frame(f).name;
+      for (std::size_t k = 0; k < expected.size(); ++k) {
+        const wbik::JointPath::Joint& joint = path.joints()[k];
+        const std::size_t u = expected[k];
+        EXPECT_EQ(joint.joint, u);
+        EXPECT_EQ(joint.dof, model->jointDofs()[u]);
+        EXPECT_EQ(joint.multiplier, model->mimicMultipliers()[u]);
+        EXPECT_EQ(joint.revolute, model->jointTypes()[u] == wbik::ElementaryJointType::Revolute);
+      }
+      // The projected rotation Jacobian over the path is the frame version, bit for bit.
+      Eigen::MatrixXd by_frame = Eigen::MatrixXd::Zero(2, model->nv()), by_path = by_frame;
+      wbik::addProjectedRotationJacobian(*model, data, f, D, -0.5, by_frame);
+      wbik::addProjectedRotationJacobian(data, path, D, -0.5, by_path);
+      EXPECT_EQ(by_frame, by_path) << model->frame(f).name;
+    }
+  }
 }
 
 TEST(Jacobians, ColumnsFollowTheKinematicTreeOfTheMimicModel) {

@@ -233,6 +233,38 @@ inline void forEachJointOnPath(const Model& model, int frame, Visit&& visit) {
 
 }  // namespace detail
 
+/// The joints on a frame's path to the root (or any list of joints) with what a Jacobian column
+/// needs of each, flat and in order: built once by a task, so that its hot loop reads an array
+/// instead of chasing parent indices and looking up the model per joint.
+class JointPath {
+ public:
+  struct Joint {
+    std::size_t joint;  // elementary joint index (into Data's per-joint arrays)
+    Eigen::Index dof;   // its Jacobian column
+    double multiplier;  // mimic multiplier (1 for an ordinary joint)
+    bool revolute;      // else prismatic
+  };
+  JointPath() = default;
+  /// The path from frame `frame` to the root, frame side first.
+  JointPath(const Model& model, int frame) {
+    detail::forEachJointOnPath(model, frame, [&](std::size_t u) { add(model, u); });
+  }
+  /// The given elementary joints, in the given order.
+  JointPath(const Model& model, const std::vector<int>& joints) {
+    for (int j : joints)
+      add(model, static_cast<std::size_t>(j));
+  }
+  const std::vector<Joint>& joints() const { return joints_; }
+  bool empty() const { return joints_.empty(); }
+
+ private:
+  void add(const Model& model, std::size_t u) {
+    joints_.push_back(Joint{u, model.jointDofs()[u], model.mimicMultipliers()[u],
+                            model.jointTypes()[u] == ElementaryJointType::Revolute});
+  }
+  std::vector<Joint> joints_;
+};
+
 /// J += scale * (world-frame translational Jacobian of the point `point`, given in frame
 /// `frame`'s coordinates and fixed to it). Touches only the columns on the frame's path to the
 /// root, so that differences of Jacobians (relative positions) need no temporaries.
@@ -253,7 +285,7 @@ inline void addPointJacobian(const Model& model, const Data& data, int frame,
 /// The joints on the paths from two frames to the root, split where the paths meet: those on the
 /// first path only, on the second only, and on both (toward the root). Built once, at set-up.
 struct SplitPaths {
-  std::vector<int> first, second, shared;
+  JointPath first, second, shared;
 };
 
 inline SplitPaths splitPaths(const Model& model, int frame_a, int frame_b) {
@@ -261,44 +293,41 @@ inline SplitPaths splitPaths(const Model& model, int frame_a, int frame_b) {
   std::vector<bool> on_a(n, false), on_b(n, false);
   detail::forEachJointOnPath(model, frame_a, [&](std::size_t u) { on_a[u] = true; });
   detail::forEachJointOnPath(model, frame_b, [&](std::size_t u) { on_b[u] = true; });
-  SplitPaths paths;
+  std::vector<int> first, second, shared;
   for (std::size_t u = 0; u < n; ++u) {
     const int j = static_cast<int>(u);
     if (on_a[u] && on_b[u])
-      paths.shared.push_back(j);
+      shared.push_back(j);
     else if (on_a[u])
-      paths.first.push_back(j);
+      first.push_back(j);
     else if (on_b[u])
-      paths.second.push_back(j);
+      second.push_back(j);
   }
-  return paths;
+  return SplitPaths{JointPath(model, first), JointPath(model, second), JointPath(model, shared)};
 }
 
 /// J += J_a - J_b, the world-frame translational Jacobians of the world point p_a fixed to the
 /// first frame of `paths` and p_b fixed to the second. A joint on both paths moves both points:
 /// its column is a x (p_a - p_b) for a revolute joint, zero for a prismatic one, found once.
-inline void addPointJacobianDifference(const Model& model, const Data& data,
-                                       const SplitPaths& paths, const Eigen::Vector3d& p_a,
-                                       const Eigen::Vector3d& p_b, Eigen::Ref<Eigen::Matrix3Xd> J) {
-  const auto add = [&](int j, const Eigen::Vector3d& p, double scale) {
-    const std::size_t u = static_cast<std::size_t>(j);
-    const Eigen::Vector3d& a = data.joint_axis[u];
-    const double s = scale * model.mimicMultipliers()[u];
-    if (model.jointTypes()[u] == ElementaryJointType::Revolute)
-      J.col(model.jointDofs()[u]) += s * a.cross(p - data.joint_pose[u].translation());
+inline void addPointJacobianDifference(const Data& data, const SplitPaths& paths,
+                                       const Eigen::Vector3d& p_a, const Eigen::Vector3d& p_b,
+                                       Eigen::Ref<Eigen::Matrix3Xd> J) {
+  const auto add = [&](const JointPath::Joint& joint, const Eigen::Vector3d& p, double scale) {
+    const Eigen::Vector3d& a = data.joint_axis[joint.joint];
+    const double s = scale * joint.multiplier;
+    if (joint.revolute)
+      J.col(joint.dof) += s * a.cross(p - data.joint_pose[joint.joint].translation());
     else
-      J.col(model.jointDofs()[u]) += s * a;
+      J.col(joint.dof) += s * a;
   };
-  for (int j : paths.first)
-    add(j, p_a, 1.0);
-  for (int j : paths.second)
-    add(j, p_b, -1.0);
+  for (const JointPath::Joint& joint : paths.first.joints())
+    add(joint, p_a, 1.0);
+  for (const JointPath::Joint& joint : paths.second.joints())
+    add(joint, p_b, -1.0);
   const Eigen::Vector3d d = p_a - p_b;
-  for (int j : paths.shared) {
-    const std::size_t u = static_cast<std::size_t>(j);
-    if (model.jointTypes()[u] == ElementaryJointType::Revolute)
-      J.col(model.jointDofs()[u]) += model.mimicMultipliers()[u] * data.joint_axis[u].cross(d);
-  }
+  for (const JointPath::Joint& joint : paths.shared.joints())
+    if (joint.revolute)
+      J.col(joint.dof) += joint.multiplier * data.joint_axis[joint.joint].cross(d);
 }
 
 /// World-frame translational Jacobian (3 x nv) of the point `point` given in frame `frame`'s
@@ -322,6 +351,17 @@ inline void addProjectedRotationJacobian(const Model& model, const Data& data, i
       rows.template block<R, 1>(0, model.jointDofs()[u]) +=
           (scale * model.mimicMultipliers()[u]) * (D * data.joint_axis[u]);
   });
+}
+
+/// addProjectedRotationJacobian over a prepared path (the same sum, without the model).
+template <int R>
+inline void addProjectedRotationJacobian(const Data& data, const JointPath& path,
+                                         const Eigen::Matrix<double, R, 3>& D, double scale,
+                                         Eigen::Ref<Eigen::MatrixXd> rows) {
+  for (const JointPath::Joint& joint : path.joints())
+    if (joint.revolute)
+      rows.template block<R, 1>(0, joint.dof) +=
+          (scale * joint.multiplier) * (D * data.joint_axis[joint.joint]);
 }
 
 /// World-frame rotational Jacobian (3 x nv) of frame `frame`: its angular velocity is J * qdot.

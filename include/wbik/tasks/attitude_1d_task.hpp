@@ -125,6 +125,7 @@ class Attitude1DTask : public VectorTask {
   attitude_detail::ResolvedAxis reference_direction_;  // e in its frame's coordinates
   attitude_detail::ResolvedAxis initial_tilt_;
   Attitude1DOptions options_;
+  JointPath path_, reference_path_;  // of the task frame and of e's frame (empty: world)
 
   bool has_held_axis_ = false;
   Eigen::Vector3d held_axis_local_ = Eigen::Vector3d::UnitX();  // h in the reference frame
@@ -146,7 +147,10 @@ inline Attitude1DTask::Attitude1DTask(const Model& model, std::string_view frame
       body_axis_(attitude_detail::unitOrThrow(body_axis, "task '" + name() + "': the body axis")),
       reference_direction_(attitude_detail::resolve(
           model, reference_direction, "task '" + name() + "': the reference direction")),
-      options_(options) {
+      options_(options),
+      path_(model, frame_) {
+  if (reference_direction_.frame >= 0)
+    reference_path_ = JointPath(model, reference_direction_.frame);
   const std::string prefix = "task '" + name() + "': ";
   if (reference_direction_.frame == frame_)
     throw std::invalid_argument(prefix +
@@ -167,7 +171,7 @@ inline Attitude1DTask::Attitude1DTask(const Model& model, std::string_view frame
   }
 }
 
-inline void Attitude1DTask::update(const Model& model, const Data& data,
+inline void Attitude1DTask::update(const Model& /*model*/, const Data& data,
                                    Eigen::Ref<Eigen::MatrixXd> jacobian) {
   const Eigen::Matrix3d R_ref = referenceRotation(data);
   current_axis_.noalias() = data.frame_pose[static_cast<std::size_t>(frame_)].linear() * body_axis_;
@@ -239,9 +243,8 @@ inline void Attitude1DTask::update(const Model& model, const Data& data,
   axes.row(0) = row0_axis.transpose();
   axes.row(1) = chi_axis.transpose();
   jacobian.topRows<2>().setZero();  // fixed rows: two stores per column, no memset call
-  addProjectedRotationJacobian(model, data, frame_, axes, 1.0, jacobian);
-  if (reference_direction_.frame >= 0)
-    addProjectedRotationJacobian(model, data, reference_direction_.frame, axes, -1.0, jacobian);
+  addProjectedRotationJacobian(data, path_, axes, 1.0, jacobian);
+  addProjectedRotationJacobian(data, reference_path_, axes, -1.0, jacobian);
 }
 
 inline void Attitude1DTask::error(Eigen::Ref<Eigen::VectorXd> error) const {

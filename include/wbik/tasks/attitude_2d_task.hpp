@@ -76,6 +76,7 @@ class Attitude2DTask : public AxisTask {
   double sine_ = 0.0, cosine_ = 1.0;
   double singular_sine_ = 0.0;  // sin(options_.singular_angle)
   AxisAlignment alignment_ = AxisAlignment::Aligned;
+  JointPath path_;  // of the task frame
 };
 
 inline Attitude2DTask::Attitude2DTask(const Model& model, std::string_view frame,
@@ -84,7 +85,8 @@ inline Attitude2DTask::Attitude2DTask(const Model& model, std::string_view frame
     : AxisTask("attitude_2d(" + std::string(frame) + ")"),
       frame_(model.frameIndex(frame)),
       body_axis_(attitude_detail::unitOrThrow(body_axis, "task '" + name() + "': the body axis")),
-      options_(options) {
+      options_(options),
+      path_(model, frame_) {
   if (!(options.singular_angle >= 0.0 && options.singular_angle <= 0.1))
     throw std::invalid_argument("task '" + name() + "': singular_angle must be in [0, 0.1] rad");
   singular_sine_ = std::sin(options.singular_angle);
@@ -95,7 +97,7 @@ inline Attitude2DTask::Attitude2DTask(const Model& model, std::string_view frame
   }
 }
 
-inline void Attitude2DTask::update(const Model& model, const Data& data,
+inline void Attitude2DTask::update(const Model& /*model*/, const Data& data,
                                    Eigen::Ref<Eigen::MatrixXd> jacobian) {
   const Eigen::Vector3d previous_y = aux_.row(1).transpose();
   const Eigen::Vector3d previous_z = aux_.row(2).transpose();
@@ -128,7 +130,7 @@ inline void Attitude2DTask::update(const Model& model, const Data& data,
   // Eq. 8: rows x and y of A_aux-I J_R.
   const Eigen::Matrix<double, 2, 3> rows = aux_.topRows<2>();
   jacobian.topRows<2>().setZero();  // fixed rows: two stores per column, no memset call
-  addProjectedRotationJacobian(model, data, frame_, rows, 1.0, jacobian);
+  addProjectedRotationJacobian(data, path_, rows, 1.0, jacobian);
 }
 
 inline void Attitude2DTask::error(Eigen::Ref<Eigen::VectorXd> error) const {

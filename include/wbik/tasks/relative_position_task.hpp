@@ -95,7 +95,7 @@ inline void RelativePositionTask::update(const Model& model, const Data& data,
   Eigen::Ref<Eigen::Matrix3Xd> J = direct ? Eigen::Ref<Eigen::Matrix3Xd>(jacobian.topRows<3>())
                                           : Eigen::Ref<Eigen::Matrix3Xd>(world_jacobian_);
   J.setZero();
-  addPointJacobianDifference(model, data, paths_, p_b, p_g, J);
+  addPointJacobianDifference(data, paths_, p_b, p_g, J);
   if (direct) {
     value_ = d;
     return;
