@@ -119,7 +119,7 @@ class Solver {
     root_weight_.setZero(nv);
     updateActiveColumns();
     jacobian_.setZero(m, nv);
-    scaled_.setZero(nv, m + 1);
+    scaled_.setZero(nv + 1, m + 1);  // one spare row: the padding of an odd column count
     system_.setZero((m + 1) * (m + 1));
     factor_.setZero(m * m);
     inverse_factor_.setZero(m * m);
@@ -327,6 +327,7 @@ class Solver {
       clamp_upper_[c] = clamped ? model_.upperLimits()[c] : inf;
     }
     root_weight_.resize(static_cast<Eigen::Index>(active_columns_.size()));
+    scaled_.setZero();  // entries past the active columns, read as padding, must be zero
     for (std::size_t k = 0; k < active_columns_.size(); ++k)
       root_weight_[static_cast<Eigen::Index>(k)] = std::sqrt(active_weight_[active_columns_[k]]);
   }
@@ -365,7 +366,9 @@ class Solver {
     packScaledJacobian(m, gradient);
     // Lower triangle of A = B B^T, row-major packed: A[i m + j], j <= i; then row m, B W^-1/2 g.
     double* A = system_.data();
-    detail::gramLower(m + 1, m, scaled_.data(), scaled_.outerStride(), root_weight_.size(), A);
+    // An even length (the padding entry is zero) leaves the dot products no scalar remainder.
+    const Eigen::Index length = (root_weight_.size() + 1) / 2 * 2;
+    detail::gramLower(m + 1, m, scaled_.data(), scaled_.outerStride(), length, A);
     for (int i = 0; i < m; ++i)
       weighted_task_gradient_[i] = A[m * m + i];
     // A non-finite entry in an active column reaches its row's diagonal (a sum of squares);
