@@ -15,6 +15,7 @@
 
 #include "wbik/cost.hpp"
 #include "wbik/data.hpp"
+#include "wbik/detail/all_finite.hpp"
 #include "wbik/detail/packed_ldlt.hpp"
 #include "wbik/errors.hpp"
 #include "wbik/kinematics.hpp"
@@ -180,10 +181,11 @@ class Solver {
                     const Eigen::Ref<const Eigen::VectorXd>& held_out_velocity) {
     SolverStatus status;
     const int nv = model_.nv();
-    if (q.size() != nv || !q.allFinite()) return fail(status, StepCode::InvalidConfiguration);
+    if (q.size() != nv || !detail::allFinite(q.data(), nv))
+      return fail(status, StepCode::InvalidConfiguration);
     if (!(dt > 0.0) || !std::isfinite(dt)) return fail(status, StepCode::InvalidTimeStep);
     if (held_out_velocity.size() != 0 &&
-        (held_out_velocity.size() != nv || !held_out_velocity.allFinite()))
+        (held_out_velocity.size() != nv || !detail::allFinite(held_out_velocity.data(), nv)))
       return fail(status, StepCode::InvalidVelocity);
     if (tasks_.maxDim() > capacity_) return fail(status, StepCode::TaskSetChanged);
     if (!tasks_.referencesValid()) return fail(status, StepCode::InvalidReference);
@@ -214,7 +216,7 @@ class Solver {
     }
 
     tasks_.error(task_error_.head(m));
-    if (!task_error_.head(m).allFinite()) return fail(status, StepCode::NumericalFailure);
+    if (!detail::allFinite(task_error_.data(), m)) return fail(status, StepCode::NumericalFailure);
     task_velocity_.head(m) = (options_.gain / dt) * task_error_.head(m);
     // Held-out motion disturbs the tasks; the IK compensates it (Section II.B).
     if (moving_held) {
