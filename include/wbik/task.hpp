@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "wbik/data.hpp"
+#include "wbik/detail/all_finite.hpp"
 #include "wbik/model.hpp"
 
 namespace wbik {
@@ -81,7 +82,9 @@ class VectorTask : public Task {
   const Eigen::VectorXd& value() const { return value_; }
 
   void error(Eigen::Ref<Eigen::VectorXd> error) const override;
-  bool referenceIsValid() const override { return reference_.allFinite(); }
+  bool referenceIsValid() const override {
+    return detail::allFinite(reference_.data(), reference_.size());
+  }
   void resetCommand() override { command_ = reference_; }
 
  protected:
@@ -106,7 +109,9 @@ class AxisTask : public Task {
   /// rotation vector gx * row(0) + gy * row(1).
   const Eigen::Matrix3d& auxiliaryRotation() const { return aux_; }
 
-  bool referenceIsValid() const override { return reference_.allFinite(); }
+  bool referenceIsValid() const override {
+    return detail::allFinite(reference_.data(), reference_.size());
+  }
   void resetCommand() override { command_ = reference_; }
 
  protected:

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "wbik/detail/all_finite.hpp"
 #include "wbik/intervals/displacement_interval.hpp"
 #include "wbik/task.hpp"
 
@@ -39,7 +40,7 @@ class VectorInterval : public DisplacementInterval {
   void apply(const Eigen::Ref<const Eigen::VectorXd>& task_gradient) override {
     if (task_ == nullptr) return;
     step_ = -stepWidth() * task_gradient.head(step_.size());  // eq. 10
-    if (!step_.allFinite()) step_.setZero();
+    if (!detail::allFinite(step_.data(), step_.size())) step_.setZero();
     if (slowDownBand() > 0.0) slowDown(displacement_, step_);
     if (maxStep() < std::numeric_limits<double>::infinity()) {  // no square root otherwise
       const double length = step_.norm();
