@@ -63,6 +63,13 @@ inline void updateJointPositions(const Model& model, Data& data,
 // doubles ending in 0 and the translation column ends in 1, so that whole columns are combined
 // in pairs of doubles (SSE2) and the last row stays exact.
 
+/// P (t, 1) for a rigid P, as a sum of P's columns: pairs of doubles in and out, so that the next
+/// joint's loads of this column are forwarded from these stores (a product evaluated per entry
+/// would store single doubles, and a pair loaded across two of them waits for both to retire).
+inline Eigen::Vector4d transformedOffset(const Eigen::Matrix4d& P, const Eigen::Matrix4d& X) {
+  return (P.col(3) + X(0, 3) * P.col(0)) + (X(1, 3) * P.col(1) + X(2, 3) * P.col(2));
+}
+
 /// T <- P X for rigid transforms as 4 x 4 matrices, skipping an identity rotation or a zero
 /// offset of X (the result is the same, exactly).
 inline void composeColumns(const Eigen::Matrix4d& P, const Eigen::Matrix4d& X,
@@ -70,7 +77,7 @@ inline void composeColumns(const Eigen::Matrix4d& P, const Eigen::Matrix4d& X,
   if (zero_offset)
     T.col(3) = P.col(3);
   else
-    T.col(3).noalias() = P * X.col(3);
+    T.col(3) = transformedOffset(P, X);
   if (identity_rotation)
     T.leftCols<3>() = P.leftCols<3>();
   else
@@ -132,7 +139,7 @@ inline void updateJoint(const Model& model, Data& data, int j) {
     if (shortcut.zero_offset)
       T.col(3) = parent.col(3);
     else
-      T.col(3).noalias() = parent * placement.col(3);
+      T.col(3) = transformedOffset(parent, placement);
     applyJointMotion(model, data, j, parent);
     return;
   }
