@@ -7,6 +7,7 @@
 #include <memory>
 #include <random>
 
+#include "support/command_tasks.hpp"
 #include "support/test_support.hpp"
 #include "wbik/intervals/box_interval.hpp"
 #include "wbik/intervals/cone_interval.hpp"
@@ -74,19 +75,6 @@ TEST(SolverOnAsimo, ReachesPositionAndAttitudeTargetsFromRandomStarts) {
   }
 }
 
-// A task that reads nothing and contributes no rows, but keeps the default Task::framesRead
-// ("any frame"), so that a solver built with it runs full forward kinematics every step.
-class AnyFrameTask : public wbik::Task {
- public:
-  AnyFrameTask() : Task("any_frame", 1) { setActive(false); }
-  void update(const wbik::Model&, const wbik::Data&, Eigen::Ref<Eigen::MatrixXd> J) override {
-    J.setZero();
-  }
-  void error(Eigen::Ref<Eigen::VectorXd> e) const override { e.setZero(); }
-  bool referenceIsValid() const override { return true; }
-  void resetCommand() override {}
-};
-
 // The pouring tasks with both intervals, stepped in closed loop once with the kinematic subset
 // the tasks declare and once with full forward kinematics: the same q, bit for bit, every step.
 TEST(SolverOnAsimo, KinematicSubsetGivesTheSameStepsAsFullForwardKinematics) {
@@ -105,7 +93,8 @@ TEST(SolverOnAsimo, KinematicSubsetGivesTheSameStepsAsFullForwardKinematics) {
           inclination(tasks.add<wbik::Attitude1DTask>(m, "bottle_tip", Eigen::Vector3d::UnitZ())),
           glass(tasks.add<wbik::Attitude2DTask>(m, "glass_orifice", Eigen::Vector3d::UnitZ())),
           data(m) {
-      if (full) tasks.add<AnyFrameTask>();
+      // Inactive, so it adds no rows; its default framesRead still forces full kinematics.
+      if (full) tasks.add<wbik_test::AnyFrameTask>().setActive(false);
       tasks.attachInterval<wbik::BoxInterval>(relative, Eigen::Vector3d(0.02, 0.02, 0.04), 4e-5)
           .setSlowDownBand(0.25);
       tasks.attachInterval<wbik::ConeInterval>(glass, 0.26, 8e-4).setSlowDownBand(0.25);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "support/allocation_counter.hpp"
+#include "support/command_tasks.hpp"
 #include "support/task_test_helpers.hpp"
 #include "support/test_support.hpp"
 #include "wbik/joint_limit_cost.hpp"
@@ -501,24 +502,12 @@ TEST_F(FramesReadOnAsimo, Attitude2DTaskWithAFallbackAxis) {
   }
 }
 
-// A task that does not override framesRead.
-class OpaqueTask : public wbik::Task {
- public:
-  OpaqueTask() : wbik::Task("opaque", 1) {}
-  void update(const wbik::Model&, const wbik::Data&, Eigen::Ref<Eigen::MatrixXd> J) override {
-    J.setZero();
-  }
-  void error(Eigen::Ref<Eigen::VectorXd> e) const override { e.setZero(); }
-  bool referenceIsValid() const override { return true; }
-  void resetCommand() override {}
-};
-
 TEST_F(FramesReadOnAsimo, CenterOfMassAndTasksWithoutAListMayReadAnyFrame) {
   const wbik::Model& m = model();
   std::vector<int> frames;
   EXPECT_FALSE(wbik::CenterOfMassTask(m).framesRead(frames));
   EXPECT_FALSE(wbik::CenterOfMassTask(m, Axes::horizontal()).framesRead(frames));
-  EXPECT_FALSE(OpaqueTask().framesRead(frames));
+  EXPECT_FALSE(wbik_test::AnyFrameTask().framesRead(frames));
 }
 
 /// Adds one task of every kind that declares its frames.

@@ -1,6 +1,6 @@
 #pragma once
-// Tasks without kinematics, for testing intervals on their own: a vector command and an axis
-// command whose auxiliary frame the test sets.
+// Tasks without kinematics: a vector command and an axis command whose auxiliary frame the test
+// sets, for testing intervals on their own, and a task that keeps Task::framesRead's default.
 
 #include "wbik/task.hpp"
 
@@ -21,6 +21,19 @@ class AxisCommandTask : public wbik::AxisTask {
   void update(const wbik::Model&, const wbik::Data&, Eigen::Ref<Eigen::MatrixXd>) override {}
   void error(Eigen::Ref<Eigen::VectorXd> error) const override { error.setZero(); }
   void setAuxiliaryRotation(const Eigen::Matrix3d& aux) { aux_ = aux; }
+};
+
+/// One row of nothing (zero Jacobian, zero error) that does not override Task::framesRead, so
+/// that it may read any frame: a solver that holds it runs full forward kinematics.
+class AnyFrameTask : public wbik::Task {
+ public:
+  AnyFrameTask() : Task("any_frame", 1) {}
+  void update(const wbik::Model&, const wbik::Data&, Eigen::Ref<Eigen::MatrixXd> J) override {
+    J.setZero();
+  }
+  void error(Eigen::Ref<Eigen::VectorXd> e) const override { e.setZero(); }
+  bool referenceIsValid() const override { return true; }
+  void resetCommand() override {}
 };
 
 }  // namespace wbik_test
