@@ -399,6 +399,10 @@ Model ModelBuilder::build() const {
     shortcut.zero_offset = m.placements_[j].translation() == Eigen::Vector3d::Zero();
     m.joint_shortcuts_.push_back(shortcut);
   }
+  for (const Frame& f : m.frames_)
+    m.frame_shortcuts_.push_back(
+        FrameShortcut{f.placement.linear() == Eigen::Matrix3d::Identity(),
+                      f.placement.translation() == Eigen::Vector3d::Zero()});
   return m;
 }
 

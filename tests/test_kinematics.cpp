@@ -278,6 +278,29 @@ TEST(ForwardKinematics, RevoluteJointsAboutEverySignedCoordinateAxisAndASkewAxis
   }
 }
 
+// The model's shortcuts are exact tests of the placements, for every joint and frame.
+TEST(ForwardKinematics, ModelShortcutsAreExactTestsOfThePlacements) {
+  const wbik::Model& model = wbik_test::asimo();
+  ASSERT_EQ(model.frameShortcuts().size(), model.frames().size());
+  ASSERT_EQ(model.jointShortcuts().size(), static_cast<std::size_t>(model.numJoints()));
+  int identity = 0, moved = 0;
+  for (std::size_t f = 0; f < model.frames().size(); ++f) {
+    const Isometry3d& X = model.frames()[f].placement;
+    const wbik::FrameShortcut& shortcut = model.frameShortcuts()[f];
+    EXPECT_EQ(shortcut.identity_rotation, X.linear() == Matrix3d::Identity()) << f;
+    EXPECT_EQ(shortcut.zero_offset, X.translation() == Vector3d::Zero()) << f;
+    identity += shortcut.identity_rotation && shortcut.zero_offset;
+    moved += !shortcut.zero_offset;
+  }
+  EXPECT_GT(identity, 0);  // link frames at their joints
+  EXPECT_GT(moved, 0);     // the hands' reference points
+  for (std::size_t j = 0; j < model.jointShortcuts().size(); ++j) {
+    const Isometry3d& X = model.placements()[j];
+    EXPECT_EQ(model.jointShortcuts()[j].identity_rotation, X.linear() == Matrix3d::Identity());
+    EXPECT_EQ(model.jointShortcuts()[j].zero_offset, X.translation() == Vector3d::Zero());
+  }
+}
+
 TEST(ForwardKinematics, TinyOriginRotationsAreNotTakenForIdentity) {
   // cos(1e-9) rounds to exactly 1: these rotations have an identity diagonal, yet tilt a point
   // one metre away by 1e-9 m, far above the 1e-12 tolerance.

@@ -26,15 +26,6 @@ inline Eigen::Matrix3d rodrigues(const Eigen::Vector3d& axis, double s, double c
   return R;
 }
 
-/// Exact tests (no tolerance): a shortcut taken on them must give the same result as the product.
-inline bool isExactlyIdentity(const Eigen::Isometry3d::ConstLinearPart& R) {
-  return R(0, 0) == 1.0 && R(1, 1) == 1.0 && R(2, 2) == 1.0 && R(1, 0) == 0.0 && R(2, 0) == 0.0 &&
-         R(0, 1) == 0.0 && R(2, 1) == 0.0 && R(0, 2) == 0.0 && R(1, 2) == 0.0;
-}
-inline bool isExactlyZero(const Eigen::Isometry3d::ConstTranslationPart& t) {
-  return t.x() == 0.0 && t.y() == 0.0 && t.z() == 0.0;
-}
-
 }  // namespace detail
 
 /// Rotation by `angle` about the unit vector `axis` (Rodrigues), one sincos.
@@ -155,10 +146,10 @@ inline void updateFrame(const Model& model, Data& data, int f) {
     pose.linear() = frame.placement.linear();
     pose.translation() = frame.placement.translation();
   } else {
-    const Eigen::Matrix4d& X = frame.placement.matrix();
-    composeColumns(data.joint_pose[static_cast<std::size_t>(frame.parent_joint)].matrix(), X,
-                   isExactlyIdentity(frame.placement.linear()),
-                   isExactlyZero(frame.placement.translation()), pose.matrix());
+    const FrameShortcut& shortcut = model.frameShortcuts()[static_cast<std::size_t>(f)];
+    composeColumns(data.joint_pose[static_cast<std::size_t>(frame.parent_joint)].matrix(),
+                   frame.placement.matrix(), shortcut.identity_rotation, shortcut.zero_offset,
+                   pose.matrix());
   }
 }
 

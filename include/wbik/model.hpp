@@ -27,6 +27,13 @@ struct JointShortcut {
   bool zero_offset = false;        // the placement's translation is exactly zero
 };
 
+/// What forward kinematics may skip for one frame, read off its placement once when the model is
+/// built (exact tests, as for joints).
+struct FrameShortcut {
+  bool identity_rotation = false;  // the placement's rotation is exactly the identity
+  bool zero_offset = false;        // the placement's translation is exactly zero
+};
+
 struct Frame {
   std::string name;
   int parent_joint = -1;  // elementary joint it moves with; -1: world
@@ -71,6 +78,7 @@ class Model {
   const std::vector<bool>& bounded() const { return bounded_; }
 
   const std::vector<Frame>& frames() const { return frames_; }
+  const std::vector<FrameShortcut>& frameShortcuts() const { return frame_shortcuts_; }
   const Frame& frame(int index) const { return frames_.at(static_cast<std::size_t>(index)); }
   std::vector<std::string> frameNames() const;
 
@@ -105,6 +113,7 @@ class Model {
   Eigen::VectorXd lower_, upper_, velocity_limits_, zero_points_;
   std::vector<bool> bounded_;
   std::vector<Frame> frames_;
+  std::vector<FrameShortcut> frame_shortcuts_;
 };
 
 }  // namespace wbik
