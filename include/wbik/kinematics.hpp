@@ -255,13 +255,42 @@ class JointPath {
   const std::vector<Joint>& joints() const { return joints_; }
   bool empty() const { return joints_.empty(); }
 
- private:
-  void add(const Model& model, std::size_t u) {
-    joints_.push_back(Joint{u, model.jointDofs()[u], model.mimicMultipliers()[u],
-                            model.jointTypes()[u] == ElementaryJointType::Revolute});
+  /// Elementary joint u as a path entry, read from the model.
+  static Joint describe(const Model& model, std::size_t u) {
+    return Joint{u, model.jointDofs()[u], model.mimicMultipliers()[u],
+                 model.jointTypes()[u] == ElementaryJointType::Revolute};
   }
+
+ private:
+  void add(const Model& model, std::size_t u) { joints_.push_back(describe(model, u)); }
   std::vector<Joint> joints_;
 };
+
+namespace detail {
+
+/// J.col += scale * (the column of `joint` in the translational Jacobian of the world point p).
+template <typename Jacobian>
+inline void addPointColumn(const Data& data, const JointPath::Joint& joint,
+                           const Eigen::Vector3d& p, double scale, Jacobian& J) {
+  const Eigen::Vector3d& a = data.joint_axis[joint.joint];
+  const double s = scale * joint.multiplier;
+  if (joint.revolute)
+    J.col(joint.dof) += s * a.cross(p - data.joint_pose[joint.joint].translation());
+  else
+    J.col(joint.dof) += s * a;
+}
+
+/// rows.col += scale * D * (the column of `joint` in the rotational Jacobian).
+template <int R, typename Rows>
+inline void addProjectedRotationColumn(const Data& data, const JointPath::Joint& joint,
+                                       const Eigen::Matrix<double, R, 3>& D, double scale,
+                                       Rows& rows) {
+  if (joint.revolute)
+    rows.template block<R, 1>(0, joint.dof) +=
+        (scale * joint.multiplier) * (D * data.joint_axis[joint.joint]);
+}
+
+}  // namespace detail
 
 /// J += scale * (world-frame translational Jacobian of the point `point`, given in frame
 /// `frame`'s coordinates and fixed to it). Touches only the columns on the frame's path to the
@@ -271,12 +300,7 @@ inline void addPointJacobian(const Model& model, const Data& data, int frame,
                              Eigen::Ref<Eigen::Matrix3Xd> J) {
   const Eigen::Vector3d p = data.frame_pose[static_cast<std::size_t>(frame)] * point;
   detail::forEachJointOnPath(model, frame, [&](std::size_t u) {
-    const Eigen::Vector3d& a = data.joint_axis[u];
-    const double s = scale * model.mimicMultipliers()[u];
-    if (model.jointTypes()[u] == ElementaryJointType::Revolute)
-      J.col(model.jointDofs()[u]) += s * a.cross(p - data.joint_pose[u].translation());
-    else
-      J.col(model.jointDofs()[u]) += s * a;
+    detail::addPointColumn(data, JointPath::describe(model, u), p, scale, J);
   });
 }
 
@@ -310,18 +334,10 @@ inline SplitPaths splitPaths(const Model& model, int frame_a, int frame_b) {
 inline void addPointJacobianDifference(const Data& data, const SplitPaths& paths,
                                        const Eigen::Vector3d& p_a, const Eigen::Vector3d& p_b,
                                        Eigen::Ref<Eigen::Matrix3Xd> J) {
-  const auto add = [&](const JointPath::Joint& joint, const Eigen::Vector3d& p, double scale) {
-    const Eigen::Vector3d& a = data.joint_axis[joint.joint];
-    const double s = scale * joint.multiplier;
-    if (joint.revolute)
-      J.col(joint.dof) += s * a.cross(p - data.joint_pose[joint.joint].translation());
-    else
-      J.col(joint.dof) += s * a;
-  };
   for (const JointPath::Joint& joint : paths.first.joints())
-    add(joint, p_a, 1.0);
+    detail::addPointColumn(data, joint, p_a, 1.0, J);
   for (const JointPath::Joint& joint : paths.second.joints())
-    add(joint, p_b, -1.0);
+    detail::addPointColumn(data, joint, p_b, -1.0, J);
   const Eigen::Vector3d d = p_a - p_b;
   for (const JointPath::Joint& joint : paths.shared.joints())
     if (joint.revolute)
@@ -345,9 +361,7 @@ inline void addProjectedRotationJacobian(const Model& model, const Data& data, i
                                          const Eigen::Matrix<double, R, 3>& D, double scale,
                                          Eigen::Ref<Eigen::MatrixXd> rows) {
   detail::forEachJointOnPath(model, frame, [&](std::size_t u) {
-    if (model.jointTypes()[u] == ElementaryJointType::Revolute)
-      rows.template block<R, 1>(0, model.jointDofs()[u]) +=
-          (scale * model.mimicMultipliers()[u]) * (D * data.joint_axis[u]);
+    detail::addProjectedRotationColumn(data, JointPath::describe(model, u), D, scale, rows);
   });
 }
 
@@ -357,9 +371,7 @@ inline void addProjectedRotationJacobian(const Data& data, const JointPath& path
                                          const Eigen::Matrix<double, R, 3>& D, double scale,
                                          Eigen::Ref<Eigen::MatrixXd> rows) {
   for (const JointPath::Joint& joint : path.joints())
-    if (joint.revolute)
-      rows.template block<R, 1>(0, joint.dof) +=
-          (scale * joint.multiplier) * (D * data.joint_axis[joint.joint]);
+    detail::addProjectedRotationColumn(data, joint, D, scale, rows);
 }
 
 /// World-frame rotational Jacobian (3 x nv) of frame `frame`: its angular velocity is J * qdot.
