@@ -398,6 +398,8 @@ Model ModelBuilder::build() const {
     shortcut.identity_rotation = m.placements_[j].linear() == Eigen::Matrix3d::Identity();
     shortcut.zero_offset = m.placements_[j].translation() == Eigen::Vector3d::Zero();
     m.joint_shortcuts_.push_back(shortcut);
+    if (m.joint_types_[j] == ElementaryJointType::Revolute)
+      m.revolute_joints_.push_back(static_cast<int>(j));
   }
   for (const Frame& f : m.frames_)
     m.frame_shortcuts_.push_back(

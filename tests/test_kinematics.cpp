@@ -952,10 +952,12 @@ bool contains(const std::vector<int>& v, int x) {
   return std::find(v.begin(), v.end(), x) != v.end();
 }
 
-/// Every joint position, pose (rotation and translation blocks) and axis set to NaN.
+/// Every joint position, sine, cosine, pose (rotation and translation blocks) and axis set to NaN.
 void fillWithNaN(wbik::Data& data) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   data.joint_position.setConstant(nan);
+  data.joint_sin.setConstant(nan);
+  data.joint_cos.setConstant(nan);
   for (Isometry3d& T : data.joint_pose) {
     T.linear().setConstant(nan);
     T.translation().setConstant(nan);
@@ -1059,6 +1061,15 @@ void expectSubsetForwardKinematicsMatchesFullPass(const wbik::Model& model,
     EXPECT_EQ(partial.joint_position, full.joint_position);
     for (int j = 0; j < model.numJoints(); ++j) {
       const std::size_t u = static_cast<std::size_t>(j);
+      const bool revolute = model.jointTypes()[u] == wbik::ElementaryJointType::Revolute;
+      EXPECT_EQ(contains(subset.revoluteJoints(), j), revolute && contains(subset.joints(), j));
+      if (contains(subset.revoluteJoints(), j)) {
+        EXPECT_EQ(partial.joint_sin[j], full.joint_sin[j]) << model.jointNames()[u];
+        EXPECT_EQ(partial.joint_cos[j], full.joint_cos[j]) << model.jointNames()[u];
+      } else {
+        EXPECT_TRUE(std::isnan(partial.joint_sin[j]) && std::isnan(partial.joint_cos[j]))
+            << model.jointNames()[u] << ": sine or cosine written";
+      }
       if (contains(subset.joints(), j)) {
         ASSERT_TRUE(full.joint_pose[u].matrix().allFinite());
         EXPECT_EQ(partial.joint_pose[u].matrix(), full.joint_pose[u].matrix())
@@ -1120,6 +1131,25 @@ TEST(ForwardKinematicsOnASubset, OfTheWholeModelIsTheFullPass) {
     }
     for (std::size_t f = 0; f < full.frame_pose.size(); ++f)
       EXPECT_EQ(partial.frame_pose[f].matrix(), full.frame_pose[f].matrix());
+  }
+}
+
+TEST(ForwardKinematics, SinesAndCosinesAreThoseOfTheRevoluteJointsOnly) {
+  const wbik::Model& model = wbik_test::asimo();
+  wbik::Data data(model);
+  std::mt19937 rng(241);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
+    wbik::forwardKinematics(model, data, q);
+    for (int j = 0; j < model.numJoints(); ++j) {
+      if (model.jointTypes()[static_cast<std::size_t>(j)] == wbik::ElementaryJointType::Revolute) {
+        EXPECT_NEAR(data.joint_sin[j], std::sin(data.joint_position[j]), 4.5e-16) << j;
+        EXPECT_NEAR(data.joint_cos[j], std::cos(data.joint_position[j]), 4.5e-16) << j;
+      } else {
+        EXPECT_EQ(data.joint_sin[j], 0.0) << j;  // as Data was built: prismatic joints need none
+        EXPECT_EQ(data.joint_cos[j], 1.0) << j;
+      }
+    }
   }
 }
 

@@ -374,4 +374,16 @@ TEST(Model, AsimoModelIsConsistentWithItsDescription) {
   }
 }
 
+TEST(Model, RevoluteJointsAreExactlyTheRevoluteElementaryJoints) {
+  for (const wbik::Model& model : {humanoid(), wbik_test::asimo()}) {
+    std::vector<int> expected;
+    for (int j = 0; j < model.numJoints(); ++j)
+      if (model.jointTypes()[static_cast<std::size_t>(j)] == wbik::ElementaryJointType::Revolute)
+        expected.push_back(j);
+    EXPECT_EQ(model.revoluteJoints(), expected);
+  }
+  // ASIMO: 21 coordinates, 5 of them prismatic (heel x, y and the upper body's x, y, z).
+  EXPECT_EQ(wbik_test::asimo().revoluteJoints().size(), 16u);
+}
+
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -88,6 +89,36 @@ TEST(SinCos, HugeAndNonFiniteAnglesFallBackToLibm) {
     } else {
       EXPECT_TRUE(std::isnan(s[i])) << x[i];
       EXPECT_TRUE(std::isnan(c[i])) << x[i];
+    }
+  }
+}
+
+// Only the listed angles are computed and written, at any positions, with the values of the
+// consecutive batch; every list length exercises the two-pair, one-pair and odd-angle paths.
+TEST(SinCos, AtAnIndexListWritesExactlyTheListedEntries) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> angle(-2.0 * kPi, 2.0 * kPi);
+  std::vector<double> x(40);
+  for (double& v : x)
+    v = angle(rng);
+  x[17] = 2e5;  // beyond the range: this one takes the scalar fallback
+  std::vector<double> s_all(x.size()), c_all(x.size());
+  wbik::detail::sinCos(x.data(), s_all.data(), c_all.data(), static_cast<int>(x.size()));
+  for (int n = 0; n <= 13; ++n) {
+    std::vector<int> index;
+    for (int k = 0; k < n; ++k)
+      index.push_back(3 * k + (k % 2));  // gaps of 2 to 4, crossing the out-of-range angle
+    std::vector<double> s(x.size(), nan), c(x.size(), nan);
+    wbik::detail::sinCosAt(index.data(), n, x.data(), s.data(), c.data());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const bool listed = std::find(index.begin(), index.end(), static_cast<int>(i)) != index.end();
+      if (listed) {
+        EXPECT_EQ(s[i], s_all[i]) << "n = " << n << ", entry " << i;
+        EXPECT_EQ(c[i], c_all[i]) << "n = " << n << ", entry " << i;
+      } else {
+        EXPECT_TRUE(std::isnan(s[i]) && std::isnan(c[i])) << "n = " << n << ", entry " << i;
+      }
     }
   }
 }

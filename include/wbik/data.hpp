@@ -11,15 +11,16 @@ namespace wbik {
 struct Data {
   explicit Data(const Model& model)
       : joint_position(model.numJoints()),
-        joint_sin(model.numJoints()),
-        joint_cos(model.numJoints()),
+        joint_sin(Eigen::VectorXd::Zero(model.numJoints())),
+        joint_cos(Eigen::VectorXd::Ones(model.numJoints())),
         joint_pose(static_cast<std::size_t>(model.numJoints()), Eigen::Isometry3d::Identity()),
         joint_axis(static_cast<std::size_t>(model.numJoints()), Eigen::Vector3d::Zero()),
         frame_pose(static_cast<std::size_t>(model.numFrames()), Eigen::Isometry3d::Identity()) {}
 
   /// Position of every elementary joint, mimic joints included (multiplier * q + offset).
   Eigen::VectorXd joint_position;
-  /// sin and cos of joint_position (also computed for prismatic joints, where they are unused).
+  /// sin and cos of joint_position for the revolute joints forward kinematics updated; prismatic
+  /// joints keep 0 and 1.
   Eigen::VectorXd joint_sin, joint_cos;
   /// World pose of every elementary joint's frame, after the joint's own motion.
   std::vector<Eigen::Isometry3d> joint_pose;

@@ -35,10 +35,11 @@ inline Eigen::Matrix3d axisRotation(const Eigen::Vector3d& axis, double angle) {
 
 namespace detail {
 
-/// Position of every elementary joint (mimic joints included) from q, and its sine and cosine,
-/// all joints in one batch.
+/// Position of every elementary joint (mimic joints included) from q, and the sine and cosine of
+/// the revolute joints in `revolute` (ascending joint indices), in one batch.
 inline void updateJointPositions(const Model& model, Data& data,
-                                 const Eigen::Ref<const Eigen::VectorXd>& q) {
+                                 const Eigen::Ref<const Eigen::VectorXd>& q,
+                                 const std::vector<int>& revolute) {
   const auto& dofs = model.jointDofs();
   const auto& multipliers = model.mimicMultipliers();
   const auto& offsets = model.mimicOffsets();
@@ -47,7 +48,8 @@ inline void updateJointPositions(const Model& model, Data& data,
     const std::size_t u = static_cast<std::size_t>(j);
     data.joint_position[j] = multipliers[u] * q[dofs[u]] + offsets[u];
   }
-  sinCos(data.joint_position.data(), data.joint_sin.data(), data.joint_cos.data(), n);
+  sinCosAt(revolute.data(), static_cast<int>(revolute.size()), data.joint_position.data(),
+           data.joint_sin.data(), data.joint_cos.data());
 }
 
 // The poses are 4 x 4 column-major matrices with last row (0 0 0 1): a rotation column is four
@@ -160,7 +162,7 @@ inline void updateFrame(const Model& model, Data& data, int f) {
 /// `data` are written; Data keeps their last rows at (0 0 0 1).
 inline void forwardKinematics(const Model& model, Data& data,
                               const Eigen::Ref<const Eigen::VectorXd>& q) {
-  detail::updateJointPositions(model, data, q);
+  detail::updateJointPositions(model, data, q, model.revoluteJoints());
   for (int j = 0; j < model.numJoints(); ++j)
     detail::updateJoint(model, data, j);
   for (int f = 0; f < model.numFrames(); ++f)
@@ -169,7 +171,7 @@ inline void forwardKinematics(const Model& model, Data& data,
 
 /// Some frames and every joint on their paths to the root, in topological order: what a set of
 /// tasks reads. Forward kinematics over a subset leaves every other pose in Data untouched (joint
-/// positions are always all updated).
+/// positions are always all updated; sines and cosines only for the subset's revolute joints).
 class KinematicSubset {
  public:
   /// Every joint and frame of the model.
@@ -178,6 +180,7 @@ class KinematicSubset {
       joints_.push_back(j);
     for (int f = 0; f < model.numFrames(); ++f)
       frames_.push_back(f);
+    revolute_joints_ = model.revoluteJoints();
   }
   /// The given frames (indices into model.frames(); duplicates are fine, negative entries, the
   /// world, are skipped) and their ancestors. Throws std::out_of_range for an index past the
@@ -196,13 +199,18 @@ class KinematicSubset {
       if (joint_used[static_cast<std::size_t>(j)]) joints_.push_back(j);
     for (int f = 0; f < model.numFrames(); ++f)
       if (frame_used[static_cast<std::size_t>(f)]) frames_.push_back(f);
+    for (int j : joints_)
+      if (model.jointTypes()[static_cast<std::size_t>(j)] == ElementaryJointType::Revolute)
+        revolute_joints_.push_back(j);
   }
   /// Joint indices in topological order (each after its parent) and frame indices, ascending.
   const std::vector<int>& joints() const { return joints_; }
   const std::vector<int>& frames() const { return frames_; }
+  /// The revolute ones among joints(): those whose sine and cosine forward kinematics computes.
+  const std::vector<int>& revoluteJoints() const { return revolute_joints_; }
 
  private:
-  std::vector<int> joints_, frames_;
+  std::vector<int> joints_, frames_, revolute_joints_;
 };
 
 /// Forward kinematics of the joints and frames of `subset` only (same results for those as the
@@ -210,7 +218,7 @@ class KinematicSubset {
 inline void forwardKinematics(const Model& model, Data& data,
                               const Eigen::Ref<const Eigen::VectorXd>& q,
                               const KinematicSubset& subset) {
-  detail::updateJointPositions(model, data, q);
+  detail::updateJointPositions(model, data, q, subset.revoluteJoints());
   for (int j : subset.joints())
     detail::updateJoint(model, data, j);
   for (int f : subset.frames())

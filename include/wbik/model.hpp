@@ -66,6 +66,8 @@ class Model {
   const std::vector<double>& mimicOffsets() const { return mimic_offsets_; }
   const std::vector<std::string>& jointNames() const { return joint_names_; }
   const std::vector<JointShortcut>& jointShortcuts() const { return joint_shortcuts_; }
+  /// The revolute elementary joints, ascending: the ones whose sine and cosine kinematics needs.
+  const std::vector<int>& revoluteJoints() const { return revolute_joints_; }
 
   // Per coordinate (size nq).
   const std::vector<std::string>& dofNames() const { return dof_names_; }
@@ -109,6 +111,7 @@ class Model {
   std::vector<double> mimic_offsets_;
   std::vector<std::string> joint_names_;
   std::vector<JointShortcut> joint_shortcuts_;
+  std::vector<int> revolute_joints_;
   std::vector<std::string> dof_names_;
   Eigen::VectorXd lower_, upper_, velocity_limits_, zero_points_;
   std::vector<bool> bounded_;

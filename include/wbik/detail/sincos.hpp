@@ -115,69 +115,128 @@ enum PairIndex : int {
 }  // namespace sincos_constants
 #endif
 
-/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n.
-inline void sinCos(const double* x, double* s, double* c, int n) {
-  int i = 0;
+#if defined(__GNUC__) || defined(__clang__)
+#define WBIK_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define WBIK_ALWAYS_INLINE inline
+#endif
+
+/// Angles at consecutive positions: entry i is x[i].
+struct ConsecutiveAngles {
+  int operator[](int i) const { return i; }
+};
+
 #if defined(__SSE2__)
+/// sin and cos of the two lanes of x, both within kLargest. `table` is kPairs, passed in so that
+/// the compiler reads the constants as memory operands: from a known constant it would rebuild
+/// each pair with a load and a shuffle per use (GCC 12), and the loop is bound by its
+/// instruction count.
+WBIK_ALWAYS_INLINE void sinCosPair(__m128d x, const double (*table)[2], __m128d& sin_out,
+                                   __m128d& cos_out) {
   using namespace sincos_constants;
-  const auto pair = [](int k) { return _mm_load_pd(kPairs[k]); };
-  const __m128d largest = _mm_set1_pd(kLargest);
-  const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffff));
+  const auto pair = [table](int k) { return _mm_load_pd(table[k]); };
   const __m128d sign_mask = _mm_castsi128_pd(_mm_set1_epi64x(INT64_MIN));
   const __m128i one = _mm_set1_epi32(1);
-  // Pairs; an odd last angle fills both lanes and only the low one is stored.
-  for (; i < n; i += 2) {
-    const bool full = i + 1 < n;
-    const __m128d xv = full ? _mm_loadu_pd(x + i) : _mm_load1_pd(x + i);
-    // Both in range (a NaN compares false): else the scalar path takes them.
-    if (_mm_movemask_pd(_mm_cmple_pd(_mm_and_pd(xv, abs_mask), largest)) != 3) {
-      sinCosScalar(x[i], s[i], c[i]);
-      if (full) sinCosScalar(x[i + 1], s[i + 1], c[i + 1]);
+  // Round to nearest, as std::nearbyint in the default rounding mode.
+  const __m128i k32 = _mm_cvtpd_epi32(_mm_mul_pd(x, pair(kTwoOverPiPair)));
+  const __m128d kd = _mm_cvtepi32_pd(k32);
+  __m128d r = _mm_sub_pd(x, _mm_mul_pd(kd, pair(kPio2aPair)));
+  r = _mm_sub_pd(r, _mm_mul_pd(kd, pair(kPio2bPair)));
+  r = _mm_sub_pd(r, _mm_mul_pd(kd, pair(kPio2cPair)));
+  const __m128d z = _mm_mul_pd(r, r);
+  // Estrin's scheme, as the scalar path: the chain of dependent operations is half as long as
+  // Horner's, and it is the chain that bounds how many angles are in flight at once.
+  const __m128d z2 = _mm_mul_pd(z, z), z4 = _mm_mul_pd(z2, z2);
+  const auto linear = [&z, &pair](int k0, int k1) {  // c_k0 + z c_k1
+    return _mm_add_pd(pair(k0), _mm_mul_pd(z, pair(k1)));
+  };
+  const auto combine = [](__m128d low, __m128d w, __m128d high) {  // low + w high
+    return _mm_add_pd(low, _mm_mul_pd(w, high));
+  };
+  const __m128d ps = combine(combine(linear(kS3Pair, kS5Pair), z2, linear(kS7Pair, kS9Pair)), z4,
+                             combine(linear(kS11Pair, kS13Pair), z2, pair(kS15Pair)));
+  const __m128d pc = combine(combine(linear(kC2Pair, kC4Pair), z2, linear(kC6Pair, kC8Pair)), z4,
+                             combine(linear(kC10Pair, kC12Pair), z2, linear(kC14Pair, kC16Pair)));
+  const __m128d sr = _mm_add_pd(r, _mm_mul_pd(r, _mm_mul_pd(z, ps)));
+  const __m128d cr = _mm_add_pd(pair(kOnePair), _mm_mul_pd(z, pc));
+  // The quadrant k mod 4 of each lane, widened to 64 bits: odd swaps sin and cos, bit 1 of k
+  // (of k + 1) is the sign of sin (of cos).
+  const __m128i k64 = _mm_shuffle_epi32(k32, _MM_SHUFFLE(1, 1, 0, 0));
+  const __m128d swap = _mm_castsi128_pd(_mm_cmpeq_epi32(_mm_and_si128(k64, one), one));
+  const __m128d sin_sign = _mm_and_pd(_mm_castsi128_pd(_mm_slli_epi64(k64, 62)), sign_mask);
+  const __m128d cos_sign = _mm_and_pd(
+      _mm_castsi128_pd(_mm_slli_epi64(_mm_add_epi64(k64, _mm_set1_epi64x(1)), 62)), sign_mask);
+  sin_out = _mm_xor_pd(_mm_or_pd(_mm_and_pd(swap, cr), _mm_andnot_pd(swap, sr)), sin_sign);
+  cos_out = _mm_xor_pd(_mm_or_pd(_mm_and_pd(swap, sr), _mm_andnot_pd(swap, cr)), cos_sign);
+}
+#endif
+
+/// s[a] = sin(x[a]), c[a] = cos(x[a]) for a = index[i], i < n: only the angles asked for (the
+/// revolute joints forward kinematics moves), at any positions.
+template <typename Index>
+inline void sinCosAt(const Index& index, int n, const double* x, double* s, double* c) {
+  int i = 0;
+#if defined(__SSE2__)
+  const double(*table)[2] = sincos_constants::kPairs;
+#if defined(__GNUC__) || defined(__clang__)
+  asm("" : "+r"(table));  // see sinCosPair
+#endif
+  const __m128d largest = _mm_set1_pd(sincos_constants::kLargest);
+  const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffff));
+  const auto load = [&](int k) {
+    return _mm_loadh_pd(_mm_load_sd(x + index[k]), x + index[k + 1]);
+  };
+  const auto in_range = [&](__m128d v) { return _mm_cmple_pd(_mm_and_pd(v, abs_mask), largest); };
+  const auto store = [&](int k, __m128d sv, __m128d cv) {
+    _mm_store_sd(s + index[k], sv);
+    _mm_storeh_pd(s + index[k + 1], sv);
+    _mm_store_sd(c + index[k], cv);
+    _mm_storeh_pd(c + index[k + 1], cv);
+  };
+  // Two pairs at a time, so that two independent chains are interleaved in the instruction
+  // stream; a pair with a lane out of range (a NaN compares false) goes to the scalar path.
+  for (; i + 4 <= n; i += 4) {
+    const __m128d x0 = load(i), x1 = load(i + 2);
+    if (_mm_movemask_pd(_mm_and_pd(in_range(x0), in_range(x1))) != 3) break;
+    __m128d s0, c0, s1, c1;
+    sinCosPair(x0, table, s0, c0);
+    sinCosPair(x1, table, s1, c1);
+    store(i, s0, c0);
+    store(i + 2, s1, c1);
+  }
+  for (; i + 2 <= n; i += 2) {
+    const __m128d x0 = load(i);
+    if (_mm_movemask_pd(in_range(x0)) != 3) {
+      sinCosScalar(x[index[i]], s[index[i]], c[index[i]]);
+      sinCosScalar(x[index[i + 1]], s[index[i + 1]], c[index[i + 1]]);
       continue;
     }
-    // Round to nearest, as std::nearbyint in the default rounding mode.
-    const __m128i k32 = _mm_cvtpd_epi32(_mm_mul_pd(xv, pair(kTwoOverPiPair)));
-    const __m128d kd = _mm_cvtepi32_pd(k32);
-    __m128d r = _mm_sub_pd(xv, _mm_mul_pd(kd, pair(kPio2aPair)));
-    r = _mm_sub_pd(r, _mm_mul_pd(kd, pair(kPio2bPair)));
-    r = _mm_sub_pd(r, _mm_mul_pd(kd, pair(kPio2cPair)));
-    const __m128d z = _mm_mul_pd(r, r);
-    // Estrin's scheme, as the scalar path: the chain of dependent operations is half as long as
-    // Horner's, and it is the chain that bounds how many angles are in flight at once.
-    const __m128d z2 = _mm_mul_pd(z, z), z4 = _mm_mul_pd(z2, z2);
-    const auto linear = [&z, &pair](int k0, int k1) {  // c_k0 + z c_k1
-      return _mm_add_pd(pair(k0), _mm_mul_pd(z, pair(k1)));
-    };
-    const auto combine = [](__m128d low, __m128d w, __m128d high) {  // low + w high
-      return _mm_add_pd(low, _mm_mul_pd(w, high));
-    };
-    const __m128d ps = combine(combine(linear(kS3Pair, kS5Pair), z2, linear(kS7Pair, kS9Pair)), z4,
-                               combine(linear(kS11Pair, kS13Pair), z2, pair(kS15Pair)));
-    const __m128d pc = combine(combine(linear(kC2Pair, kC4Pair), z2, linear(kC6Pair, kC8Pair)), z4,
-                               combine(linear(kC10Pair, kC12Pair), z2, linear(kC14Pair, kC16Pair)));
-    const __m128d sr = _mm_add_pd(r, _mm_mul_pd(r, _mm_mul_pd(z, ps)));
-    const __m128d cr = _mm_add_pd(pair(kOnePair), _mm_mul_pd(z, pc));
-    // The quadrant k mod 4 of each lane, widened to 64 bits: odd swaps sin and cos, bit 1 of k
-    // (of k + 1) is the sign of sin (of cos).
-    const __m128i k64 = _mm_shuffle_epi32(k32, _MM_SHUFFLE(1, 1, 0, 0));
-    const __m128d swap = _mm_castsi128_pd(_mm_cmpeq_epi32(_mm_and_si128(k64, one), one));
-    const __m128d sin_sign = _mm_and_pd(_mm_castsi128_pd(_mm_slli_epi64(k64, 62)), sign_mask);
-    const __m128d cos_sign = _mm_and_pd(
-        _mm_castsi128_pd(_mm_slli_epi64(_mm_add_epi64(k64, _mm_set1_epi64x(1)), 62)), sign_mask);
-    const __m128d sv = _mm_or_pd(_mm_and_pd(swap, cr), _mm_andnot_pd(swap, sr));
-    const __m128d cv = _mm_or_pd(_mm_and_pd(swap, sr), _mm_andnot_pd(swap, cr));
-    if (full) {
-      _mm_storeu_pd(s + i, _mm_xor_pd(sv, sin_sign));
-      _mm_storeu_pd(c + i, _mm_xor_pd(cv, cos_sign));
+    __m128d s0, c0;
+    sinCosPair(x0, table, s0, c0);
+    store(i, s0, c0);
+  }
+  if (i < n) {
+    // An odd last angle fills both lanes; only the low one is stored.
+    const int a = index[i];
+    const __m128d x0 = _mm_load1_pd(x + a);
+    if (_mm_movemask_pd(in_range(x0)) != 3) {
+      sinCosScalar(x[a], s[a], c[a]);
     } else {
-      _mm_store_sd(s + i, _mm_xor_pd(sv, sin_sign));
-      _mm_store_sd(c + i, _mm_xor_pd(cv, cos_sign));
+      __m128d s0, c0;
+      sinCosPair(x0, table, s0, c0);
+      _mm_store_sd(s + a, s0);
+      _mm_store_sd(c + a, c0);
     }
   }
 #else
   for (; i < n; ++i)
-    sinCosScalar(x[i], s[i], c[i]);
+    sinCosScalar(x[index[i]], s[index[i]], c[index[i]]);
 #endif
+}
+
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n.
+inline void sinCos(const double* x, double* s, double* c, int n) {
+  sinCosAt(ConsecutiveAngles{}, n, x, s, c);
 }
 
 }  // namespace detail
