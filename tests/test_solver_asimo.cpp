@@ -131,4 +131,69 @@ TEST(SolverOnAsimo, KinematicSubsetGivesTheSameStepsAsFullForwardKinematics) {
   EXPECT_GT(intervals_moved, 0);  // the cone, and with it eq. 9, took part
 }
 
+/// The pouring tasks without intervals, each added as it is or behind an AnyColumnsTask.
+struct WrappablePouring {
+  wbik::TaskSet tasks;
+  wbik::JointLimitCost cost;
+  wbik::RelativePositionTask* relative;
+  wbik::Attitude1DTask* inclination;
+  std::unique_ptr<wbik::Solver> solver;
+  wbik::Data data;
+  template <class T, class... Args>
+  T& add(bool wrapped, Args&&... args) {
+    if (!wrapped) return tasks.add<T>(std::forward<Args>(args)...);
+    auto& wrapper =
+        tasks.add<wbik_test::AnyColumnsTask>(std::make_unique<T>(std::forward<Args>(args)...));
+    return static_cast<T&>(wrapper.inner());
+  }
+  WrappablePouring(const wbik::Model& m, bool wrapped) : cost(m), data(m) {
+    relative = &add<wbik::RelativePositionTask>(wrapped, m, "bottle_tip", "glass_orifice");
+    inclination = &add<wbik::Attitude1DTask>(wrapped, m, "bottle_tip", Eigen::Vector3d::UnitZ());
+    add<wbik::Attitude2DTask>(wrapped, m, "glass_orifice", Eigen::Vector3d::UnitZ());
+    relative->setReference(Eigen::Vector3d(0.0, 0.0, 0.2));
+    wbik::SolverOptions options;
+    options.clamp_velocity = false;  // q-dot as eq. 2 gives it
+    solver = std::make_unique<wbik::Solver>(m, tasks, &cost, options);
+    solver->setHeldOut({"heel_x", "heel_y", "heel_rz", "ub_x", "ub_y"});
+  }
+};
+
+// The pouring tasks declare their columns (Task::columnsWritten): the solver packs the 14 the
+// arms and the trunk move and gives the head, which no task moves, the null-space term alone.
+// Against the same tasks behind a wrapper that declares nothing, so that every active column
+// is packed: the same steps up to rounding.
+TEST(SolverOnAsimo, ColumnsNoTaskWritesMoveByTheNullSpaceTermAlone) {
+  const wbik::Model& model = wbik_test::asimo();
+  WrappablePouring declared(model, false), wrapped(model, true);
+  std::vector<int> columns;
+  ASSERT_TRUE(declared.tasks.columnsWritten(model, columns));
+  EXPECT_FALSE(wrapped.tasks.columnsWritten(model, columns));
+  const int head_pan = model.dofIndex("head_pan"), head_tilt = model.dofIndex("head_tilt");
+
+  std::mt19937 rng(78);
+  Eigen::VectorXd q_declared = wbik::randomConfiguration(model, rng, 0.2);
+  Eigen::VectorXd q_wrapped = q_declared;
+  Eigen::VectorXd gradient(model.nv());
+  const double alpha = declared.solver->options().null_space_step;
+  for (int k = 0; k < 600; ++k) {
+    const double phi = std::min(3.0, 0.006 * k);
+    declared.inclination->setReference(Eigen::VectorXd::Constant(1, phi));
+    wrapped.inclination->setReference(Eigen::VectorXd::Constant(1, phi));
+    declared.cost.gradient(model, declared.data, q_declared, gradient);
+    const wbik::SolverStatus a = declared.solver->step(declared.data, q_declared, 0.002);
+    const wbik::SolverStatus b = wrapped.solver->step(wrapped.data, q_wrapped, 0.002);
+    ASSERT_TRUE(a.ok() && b.ok()) << k;
+    const Eigen::VectorXd& qdot = declared.solver->jointVelocity();
+    for (int c : {head_pan, head_tilt}) {
+      const double w = declared.solver->inverseWeights()[c];
+      EXPECT_EQ(qdot[c], w * -(alpha * gradient[c])) << "step " << k;
+    }
+    const Eigen::VectorXd& qdot_all = wrapped.solver->jointVelocity();
+    ASSERT_LE((qdot - qdot_all).cwiseAbs().maxCoeff(),
+              1e-12 * (1.0 + qdot_all.cwiseAbs().maxCoeff()))
+        << "step " << k;
+    q_wrapped = q_declared;  // compare single steps, not diverging trajectories
+  }
+}
+
 }  // namespace

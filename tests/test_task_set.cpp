@@ -262,6 +262,8 @@ using TaskFactory = std::function<std::unique_ptr<wbik::Task>()>;
 void fillWithNaN(wbik::Data& data) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   data.joint_position.setConstant(nan);
+  data.joint_sin.setConstant(nan);
+  data.joint_cos.setConstant(nan);
   for (Eigen::Isometry3d& T : data.joint_pose) {
     T.linear().setConstant(nan);
     T.translation().setConstant(nan);
@@ -289,6 +291,9 @@ std::vector<int> expectSubsetSuffices(const wbik::Model& model, const TaskFactor
   const wbik::KinematicSubset subset(model, frames);
   wbik::Data full(model), partial(model);
   fillWithNaN(partial);
+  // The columns it declares (Task::columnsWritten) hold every non-zero entry of its Jacobian.
+  std::vector<int> columns;
+  EXPECT_TRUE(on_full->columnsWritten(model, columns)) << on_full->name();
   const int dim = on_full->dim();
   Eigen::MatrixXd J_full(dim, model.nv()), J_subset(dim, model.nv());
   Eigen::VectorXd e_full(dim), e_subset(dim), s_full(dim), s_subset(dim);
@@ -306,6 +311,12 @@ std::vector<int> expectSubsetSuffices(const wbik::Model& model, const TaskFactor
       return frames;
     }
     EXPECT_EQ(J_subset, J_full) << on_full->name();
+    for (int c = 0; c < model.nv(); ++c) {
+      if (!contains(columns, c)) {
+        EXPECT_TRUE((J_full.col(c).array() == 0.0).all())
+            << on_full->name() << ": column " << c << " is not declared";
+      }
+    }
     EXPECT_EQ(e_subset, e_full) << on_full->name();
     EXPECT_EQ(s_subset, s_full) << on_full->name();
   }
@@ -504,10 +515,12 @@ TEST_F(FramesReadOnAsimo, Attitude2DTaskWithAFallbackAxis) {
 
 TEST_F(FramesReadOnAsimo, CenterOfMassAndTasksWithoutAListMayReadAnyFrame) {
   const wbik::Model& m = model();
-  std::vector<int> frames;
+  std::vector<int> frames, columns;
   EXPECT_FALSE(wbik::CenterOfMassTask(m).framesRead(frames));
   EXPECT_FALSE(wbik::CenterOfMassTask(m, Axes::horizontal()).framesRead(frames));
   EXPECT_FALSE(wbik_test::AnyFrameTask().framesRead(frames));
+  EXPECT_FALSE(wbik::CenterOfMassTask(m).columnsWritten(m, columns));
+  EXPECT_FALSE(wbik_test::AnyFrameTask().columnsWritten(m, columns));
 }
 
 /// Adds one task of every kind that declares its frames.
@@ -577,6 +590,28 @@ TEST_F(FramesReadOnAsimo, TaskSetKnowsItsFramesUnlessOneTaskMayReadAny) {
     EXPECT_TRUE(empty.framesRead(frames));
     EXPECT_TRUE(frames.empty());
   }
+}
+
+TEST_F(FramesReadOnAsimo, ColumnsWrittenAreThoseOfTheJointsMovingTheFramesRead) {
+  const wbik::Model& m = model();
+  std::vector<int> columns;
+  ASSERT_TRUE(wbik::Attitude2DTask(m, "glass_orifice").columnsWritten(m, columns));
+  const std::set<int> glass(columns.begin(), columns.end());
+  for (const char* dof : {"heel_x", "ub_z", "ub_pan", "r_shoulder_pitch", "r_wrist"})
+    EXPECT_TRUE(glass.count(m.dofIndex(dof))) << dof;
+  for (const char* dof : {"head_pan", "head_tilt", "l_shoulder_pitch", "l_wrist"})
+    EXPECT_FALSE(glass.count(m.dofIndex(dof))) << dof;
+  columns.clear();
+  ASSERT_TRUE(wbik::JointTask(m, {"l_elbow", "head_pan"}).columnsWritten(m, columns));
+  EXPECT_EQ(columns, (std::vector<int>{m.dofIndex("l_elbow"), m.dofIndex("head_pan")}));
+
+  wbik::TaskSet set;
+  addTasksWithFrameLists(m, set);  // ends in a JointTask of every coordinate
+  columns.clear();
+  EXPECT_TRUE(set.columnsWritten(m, columns));
+  EXPECT_EQ(std::set<int>(columns.begin(), columns.end()).size(), static_cast<std::size_t>(m.nv()));
+  set.add<wbik::CenterOfMassTask>(m).setActive(false);  // inactive tasks count: they may return
+  EXPECT_FALSE(set.columnsWritten(m, columns));
 }
 
 TEST_F(FramesReadOnAsimo, SolverUpdatesOnlyTheJointsThePouringTasksRead) {

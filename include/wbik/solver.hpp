@@ -97,7 +97,8 @@ class Solver {
         tasks_(tasks),
         cost_(cost),
         options_(options),
-        kinematics_(readSubset(model, tasks, cost)) {
+        kinematics_(readSubset(model, tasks, cost)),
+        written_(writtenColumns(model, tasks)) {
     validate(options);
     const int nv = model.nv();
     const int m = std::max(tasks.maxDim(), 1);
@@ -111,13 +112,15 @@ class Solver {
                                               : options.unbounded_revolute_range;
     }
     held_out_.assign(static_cast<std::size_t>(nv), false);
-    active_columns_.reserve(static_cast<std::size_t>(nv));
+    for (ColumnSet* set : {&step_columns_, &solve_columns_}) {
+      set->packed.reserve(static_cast<std::size_t>(nv));
+      set->gradient_only.reserve(static_cast<std::size_t>(nv));
+    }
     held_columns_.reserve(static_cast<std::size_t>(nv));
     active_weight_.setZero(nv);
     inverse_velocity_limit_ = model.velocityLimits().cwiseInverse();  // 0 for an infinite limit
     clamp_lower_.setZero(nv);
     clamp_upper_.setZero(nv);
-    root_weight_.setZero(nv);
     updateActiveColumns();
     jacobian_.setZero(m, nv);
     scaled_.setZero(nv + 1, m + 1);  // one spare row: the padding of an odd column count
@@ -206,7 +209,8 @@ class Solver {
       gradient_.setZero();
     }
 
-    if (!factorize(m, gradient_, status)) return fail(status, StepCode::NumericalFailure);
+    if (!factorize(m, gradient_, status, step_columns_))
+      return fail(status, StepCode::NumericalFailure);
 
     if (cost_ && tasks_.hasIntervals()) {
       // Eq. 9: dH/dx = grad(H)^T J#, i.e. (J#)^T grad(H) = (J W^-1 J^T)^-1 J W^-1 grad(H).
@@ -225,7 +229,7 @@ class Solver {
         task_velocity_.head(m) -= held_velocity_[c] * jacobian_.col(c).head(m);
       }
     }
-    jointVelocity(m, task_velocity_, gradient_, qdot_);
+    jointVelocity(m, task_velocity_, gradient_, qdot_, step_columns_);
     for (int c : held_columns_)
       qdot_[c] = held_velocity_[c];
 
@@ -263,9 +267,10 @@ class Solver {
     status.task_rows = m;
     jacobian_.topRows(m) = J;
     softness_.head(m).setZero();
-    if (!factorize(m, gradient, status, false)) return fail(status, StepCode::NumericalFailure);
+    if (!factorize(m, gradient, status, solve_columns_, false))
+      return fail(status, StepCode::NumericalFailure);
     task_velocity_.head(m) = xdot;
-    jointVelocity(m, task_velocity_, gradient, qdot);
+    jointVelocity(m, task_velocity_, gradient, qdot, solve_columns_);
     return status;
   }
 
@@ -281,6 +286,14 @@ class Solver {
   const Eigen::VectorXd& taskGradient() const { return task_gradient_; }
 
  private:
+  // The columns one kind of solve works on: those packed into B (with their W^-1/2) and those
+  // that move by the null-space term alone. step() leaves out the columns no task writes;
+  // solve() takes a user's J and packs every active column.
+  struct ColumnSet {
+    std::vector<int> packed, gradient_only;
+    Eigen::VectorXd root_weight;
+  };
+
   static void validate(const SolverOptions& o) {
     auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
     if (!positive(o.gain) || o.gain > 1.0)
@@ -292,6 +305,17 @@ class Solver {
       throw std::invalid_argument("SolverOptions: damping parameters must be finite and >= 0");
     if (!positive(o.unbounded_revolute_range) || !positive(o.unbounded_prismatic_range))
       throw std::invalid_argument("SolverOptions: unbounded ranges must be finite and > 0");
+  }
+
+  // Per coordinate: may a task's Jacobian column be non-zero there (Task::columnsWritten)?
+  static std::vector<bool> writtenColumns(const Model& model, const TaskSet& tasks) {
+    std::vector<int> columns;
+    if (!tasks.columnsWritten(model, columns))
+      return std::vector<bool>(static_cast<std::size_t>(model.nv()), true);
+    std::vector<bool> written(static_cast<std::size_t>(model.nv()), false);
+    for (int c : columns)
+      written.at(static_cast<std::size_t>(c)) = true;
+    return written;
   }
 
   static KinematicSubset readSubset(const Model& model, const TaskSet& tasks, const Cost* cost) {
@@ -316,29 +340,40 @@ class Solver {
   // columns that take part, and the clamping bounds (+-inf where a coordinate is not clamped).
   void updateActiveColumns() {
     if (held_velocity_.size() == model_.nv()) held_velocity_.setZero();
-    active_columns_.clear();
+    for (ColumnSet* set : {&step_columns_, &solve_columns_}) {
+      set->packed.clear();
+      set->gradient_only.clear();
+    }
     held_columns_.clear();
     const double inf = std::numeric_limits<double>::infinity();
     for (int c = 0; c < model_.nv(); ++c) {
       const std::size_t u = static_cast<std::size_t>(c);
       const bool held = held_out_[u];
       active_weight_[c] = held ? 0.0 : inverse_weight_[c];
-      (held ? held_columns_ : active_columns_).push_back(c);
+      if (held) {
+        held_columns_.push_back(c);
+      } else {
+        solve_columns_.packed.push_back(c);
+        (written_[u] ? step_columns_.packed : step_columns_.gradient_only).push_back(c);
+      }
       const bool clamped = model_.bounded()[u] && !held;
       clamp_lower_[c] = clamped ? model_.lowerLimits()[c] : -inf;
       clamp_upper_[c] = clamped ? model_.upperLimits()[c] : inf;
     }
-    root_weight_.resize(static_cast<Eigen::Index>(active_columns_.size()));
-    scaled_.setZero();  // entries past the active columns, read as padding, must be zero
-    for (std::size_t k = 0; k < active_columns_.size(); ++k)
-      root_weight_[static_cast<Eigen::Index>(k)] = std::sqrt(active_weight_[active_columns_[k]]);
+    for (ColumnSet* set : {&step_columns_, &solve_columns_}) {
+      set->root_weight.resize(static_cast<Eigen::Index>(set->packed.size()));
+      for (std::size_t k = 0; k < set->packed.size(); ++k)
+        set->root_weight[static_cast<Eigen::Index>(k)] = std::sqrt(active_weight_[set->packed[k]]);
+    }
   }
 
-  // Packs B^T = (J W^-1/2)^T over the active columns, one column of J at a time: row i of B is
+  // Packs B^T = (J W^-1/2)^T over the packed columns, one column of J at a time: row i of B is
   // column i of scaled_, contiguous for the dot products of A = B B^T. Column m holds W^-1/2 g,
-  // so that the same products give J W^-1 g (eq. 9) as an extra row of A.
-  void packScaledJacobian(int m, const Eigen::Ref<const Eigen::VectorXd>& gradient) {
-    const Eigen::Index na = root_weight_.size();
+  // so that the same products give J W^-1 g (eq. 9) as an extra row of A. An odd column count
+  // is padded with a zero entry, so that the products run over an even length.
+  void packScaledJacobian(int m, const Eigen::Ref<const Eigen::VectorXd>& gradient,
+                          const ColumnSet& columns) {
+    const Eigen::Index na = columns.root_weight.size();
     const Eigen::Index ld = scaled_.outerStride();
     const double* J = jacobian_.data();
     const Eigen::Index stride = jacobian_.outerStride();
@@ -346,13 +381,16 @@ class Solver {
     detail::withFixedSize(m, [&](auto size) {
       const int rows = decltype(size)::value > 0 ? decltype(size)::value : m;
       for (Eigen::Index k = 0; k < na; ++k) {
-        const int c = active_columns_[static_cast<std::size_t>(k)];
-        const double r = root_weight_[k];
+        const int c = columns.packed[static_cast<std::size_t>(k)];
+        const double r = columns.root_weight[k];
         const double* Jc = J + c * stride;
         for (int i = 0; i < rows; ++i)
           out[k + i * ld] = r * Jc[i];
         out[k + rows * ld] = r * gradient[c];
       }
+      if (na % 2 != 0)
+        for (int i = 0; i <= rows; ++i)
+          out[na + i * ld] = 0.0;
     });
   }
 
@@ -360,16 +398,16 @@ class Solver {
   // leading dimension m in factor_, D^-1 in inverse_diagonal_; J W^-1 g into
   // weighted_task_gradient_. False for a non-finite Jacobian.
   bool factorize(int m, const Eigen::Ref<const Eigen::VectorXd>& gradient, SolverStatus& status,
-                 bool with_softness = true) {
+                 const ColumnSet& columns, bool with_softness = true) {
     if (m == 0) {
       status.min_singular_value = std::numeric_limits<double>::infinity();
       return true;
     }
-    packScaledJacobian(m, gradient);
+    packScaledJacobian(m, gradient, columns);
     // Lower triangle of A = B B^T, row-major packed: A[i m + j], j <= i; then row m, B W^-1/2 g.
     double* A = system_.data();
     // An even length (the padding entry is zero) leaves the dot products no scalar remainder.
-    const Eigen::Index length = (root_weight_.size() + 1) / 2 * 2;
+    const Eigen::Index length = (columns.root_weight.size() + 1) / 2 * 2;
     detail::gramLower(m + 1, m, scaled_.data(), scaled_.outerStride(), length, A);
     for (int i = 0; i < m; ++i)
       weighted_task_gradient_[i] = A[m * m + i];
@@ -461,10 +499,12 @@ class Solver {
 
   // qdot = W^-1 (J^T y - alpha g), y = A^-1 (xdot + alpha J W^-1 g): eq. 2-3 without forming
   // J# or N (N W^-1 g = W^-1 g - J# J W^-1 g). `xdot` holds the task velocity in its head. One
-  // dot product per active column of J, which is contiguous; held-out coordinates get 0.
+  // dot product per packed column of J, which is contiguous; columns no task writes move by
+  // -alpha W^-1 g alone, held-out coordinates get 0.
   template <typename Out>
   void jointVelocity(int m, Eigen::VectorXd& xdot,
-                     const Eigen::Ref<const Eigen::VectorXd>& gradient, Out&& qdot) {
+                     const Eigen::Ref<const Eigen::VectorXd>& gradient, Out&& qdot,
+                     const ColumnSet& columns) {
     const double alpha = options_.null_space_step;
     if (alpha > 0.0) xdot.head(m) += alpha * weighted_task_gradient_.head(m);
     solveInPlace(m, xdot.data());
@@ -473,9 +513,11 @@ class Solver {
     const Eigen::Index stride = jacobian_.outerStride();
     for (int c : held_columns_)
       qdot[c] = 0.0;
+    for (int c : columns.gradient_only)
+      qdot[c] = active_weight_[c] * -(alpha * gradient[c]);
     detail::withFixedSize(m, [&](auto size) {
       const int rows = decltype(size)::value > 0 ? decltype(size)::value : m;
-      for (int c : active_columns_) {
+      for (int c : columns.packed) {
         const double* Jc = J + c * stride;
         double sum = 0.0;
         for (int i = 0; i < rows; ++i)
@@ -493,8 +535,10 @@ class Solver {
   int capacity_ = 0;
   Eigen::VectorXd inverse_weight_;
   std::vector<bool> held_out_;
-  std::vector<int> active_columns_, held_columns_;
-  Eigen::VectorXd active_weight_, root_weight_, clamp_lower_, clamp_upper_;
+  std::vector<bool> written_;
+  ColumnSet step_columns_, solve_columns_;
+  std::vector<int> held_columns_;
+  Eigen::VectorXd active_weight_, clamp_lower_, clamp_upper_;
   Eigen::VectorXd inverse_velocity_limit_;
   Eigen::MatrixXd jacobian_, scaled_;
   // capacity^2 entries each; the first m^2 hold the packed m x m matrices of the current step.

@@ -47,11 +47,36 @@ class Task {
     return false;
   }
 
+  /// Appends the coordinates (Jacobian columns) that update() may make non-zero and returns true,
+  /// so that the solver leaves every other column out of its products; coordinates no task
+  /// writes move by the null-space term alone, as eq. 2 gives for a zero column. The default,
+  /// false, means "any column". Frame-based tasks return columnsOfFramesRead().
+  virtual bool columnsWritten(const Model& model, std::vector<int>& columns) const {
+    (void)model;
+    (void)columns;
+    return false;
+  }
+
   /// False when the user-given reference is not usable (NaN/Inf); the solver then rejects a step.
   virtual bool referenceIsValid() const = 0;
 
   /// Called by the solver at the start of each step, before any interval: command := reference.
   virtual void resetCommand() = 0;
+
+ protected:
+  /// For a task that depends on q only through the poses of the frames it reads: the
+  /// coordinates of the joints on those frames' paths to the root (false when framesRead is).
+  bool columnsOfFramesRead(const Model& model, std::vector<int>& columns) const {
+    std::vector<int> frames;
+    if (!framesRead(frames)) return false;
+    for (int f : frames) {
+      if (f < 0) continue;
+      for (int j = model.frame(f).parent_joint; j >= 0;
+           j = model.parents()[static_cast<std::size_t>(j)])
+        columns.push_back(model.jointDofs()[static_cast<std::size_t>(j)]);
+    }
+    return true;
+  }
 
  private:
   std::string name_;

@@ -58,6 +58,15 @@ class TaskSet {
     return known;
   }
 
+  /// Appends the columns the tasks write (Task::columnsWritten), inactive ones included since
+  /// they may be switched on later; false when one of them may write any.
+  bool columnsWritten(const Model& model, std::vector<int>& columns) const {
+    bool known = true;
+    for (const Entry& e : entries_)
+      known = e.task->columnsWritten(model, columns) && known;
+    return known;
+  }
+
   // ---- hot path, used by the solver; none of these allocate ----
 
   bool referencesValid() const {

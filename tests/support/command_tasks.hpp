@@ -1,6 +1,11 @@
 #pragma once
 // Tasks without kinematics: a vector command and an axis command whose auxiliary frame the test
-// sets, for testing intervals on their own, and a task that keeps Task::framesRead's default.
+// sets, for testing intervals on their own, a task that keeps Task::framesRead's default and a
+// wrapper that keeps Task::columnsWritten's.
+
+#include <memory>
+#include <utility>
+#include <vector>
 
 #include "wbik/task.hpp"
 
@@ -34,6 +39,27 @@ class AnyFrameTask : public wbik::Task {
   void error(Eigen::Ref<Eigen::VectorXd> e) const override { e.setZero(); }
   bool referenceIsValid() const override { return true; }
   void resetCommand() override {}
+};
+
+/// Another task in every respect but Task::columnsWritten, whose default it keeps: a solver that
+/// holds it packs every active column.
+class AnyColumnsTask : public wbik::Task {
+ public:
+  explicit AnyColumnsTask(std::unique_ptr<wbik::Task> inner)
+      : Task(inner->name(), inner->dim()), inner_(std::move(inner)) {}
+  void update(const wbik::Model& model, const wbik::Data& data,
+              Eigen::Ref<Eigen::MatrixXd> J) override {
+    inner_->update(model, data, J);
+  }
+  void error(Eigen::Ref<Eigen::VectorXd> e) const override { inner_->error(e); }
+  void rowSoftness(Eigen::Ref<Eigen::VectorXd> s) const override { inner_->rowSoftness(s); }
+  bool framesRead(std::vector<int>& frames) const override { return inner_->framesRead(frames); }
+  bool referenceIsValid() const override { return inner_->referenceIsValid(); }
+  void resetCommand() override { inner_->resetCommand(); }
+  wbik::Task& inner() { return *inner_; }
+
+ private:
+  std::unique_ptr<wbik::Task> inner_;
 };
 
 }  // namespace wbik_test

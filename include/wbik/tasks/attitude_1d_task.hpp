@@ -66,6 +66,9 @@ class Attitude1DTask : public VectorTask {
     frames.insert(frames.end(), {frame_, reference_direction_.frame, initial_tilt_.frame});
     return true;
   }
+  bool columnsWritten(const Model& model, std::vector<int>& columns) const override {
+    return columnsOfFramesRead(model, columns);
+  }
   /// Uses the command at the time of the call (an interval may move it after update()); it is
   /// clamped to [0, pi], the range of phi.
   void error(Eigen::Ref<Eigen::VectorXd> error) const override;

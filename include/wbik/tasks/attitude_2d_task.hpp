@@ -55,6 +55,9 @@ class Attitude2DTask : public AxisTask {
     frames.insert(frames.end(), {frame_, has_fallback_ ? fallback_.frame : -1});
     return true;
   }
+  bool columnsWritten(const Model& model, std::vector<int>& columns) const override {
+    return columnsOfFramesRead(model, columns);
+  }
   /// The rotation vector that turns a_g onto the current command, in the aux x and y axes: (0,
   /// phi) for the command of the last update(); an interval may have moved the command since.
   void error(Eigen::Ref<Eigen::VectorXd> error) const override;

@@ -24,6 +24,11 @@ class JointTask : public VectorTask {
   void update(const Model& model, const Data& data, Eigen::Ref<Eigen::MatrixXd> jacobian) override;
   /// Reads only the joint positions.
   bool framesRead(std::vector<int>&) const override { return true; }
+  /// Row i has its only entry in column coordinates()[i].
+  bool columnsWritten(const Model&, std::vector<int>& columns) const override {
+    columns.insert(columns.end(), dofs_.begin(), dofs_.end());
+    return true;
+  }
 
   /// The coordinate index of each row.
   const std::vector<int>& coordinates() const { return dofs_; }

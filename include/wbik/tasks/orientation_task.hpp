@@ -44,6 +44,9 @@ class OrientationTask : public Task {
     frames.insert(frames.end(), {frame_, reference_frame_});
     return true;
   }
+  bool columnsWritten(const Model& model, std::vector<int>& columns) const override {
+    return columnsOfFramesRead(model, columns);
+  }
   void error(Eigen::Ref<Eigen::VectorXd> error) const override;
   bool referenceIsValid() const override { return reference_.allFinite(); }
   void resetCommand() override { command_ = reference_; }

@@ -32,6 +32,9 @@ class PositionTask : public VectorTask {
     frames.insert(frames.end(), {frame_, reference_frame_});
     return true;
   }
+  bool columnsWritten(const Model& model, std::vector<int>& columns) const override {
+    return columnsOfFramesRead(model, columns);
+  }
 
   int frame() const { return frame_; }
   /// The frame x is expressed in, -1 for the world.

@@ -36,6 +36,9 @@ class RelativePositionTask : public VectorTask {
     frames.insert(frames.end(), {frame_b_, frame_g_, projection_frame_});
     return true;
   }
+  bool columnsWritten(const Model& model, std::vector<int>& columns) const override {
+    return columnsOfFramesRead(model, columns);
+  }
 
   int frameB() const { return frame_b_; }
   int frameG() const { return frame_g_; }
