@@ -1,7 +1,7 @@
 #pragma once
 // atan2 for the solver's hot path, branch-free but for zeros, infinities and NaNs (std::atan2).
 // With t = min / max of |x|, |y| and c = k/8 the nearest eighth, atan(t) = atan(c) + atan(u),
-// u = (t - c) / (1 + t c), |u| < 1/16, by the Taylor series to degree 13 (truncation below
+// u = (t - c) / (1 + t c), |u| <= 1/16, by the Taylor series to degree 13 (truncation below
 // 2^-59 |u|); the rounding error of u is added back, as atan(u) nearly cancels atan(c) near
 // t = 1/16. One table entry in two parts then adds the octant and the quadrant. Within 1.5 ulp of
 // the exact angle (the rounding of t and of the sum); at most 1 ulp from std::atan2 in the tests.
@@ -43,6 +43,8 @@ constexpr double kAtanLo[9][4] = {
 };
 // The sign with which atan(t) - atan(k/8) enters the angle in each case q.
 constexpr double kSign[4] = {1.0, -1.0, -1.0, 1.0};
+// 1.5 * 2^52: x + kRound - kRound is x rounded to an integer, for 0 <= x < 2^51.
+constexpr double kRound = 0x1.8p52;
 // Taylor coefficients (-1)^n / (2n+1) of atan.
 constexpr double kA3 = -1.0 / 3.0, kA5 = 1.0 / 5.0, kA7 = -1.0 / 7.0, kA9 = 1.0 / 9.0,
                  kA11 = -1.0 / 11.0, kA13 = 1.0 / 13.0;
@@ -67,11 +69,13 @@ inline double atan2(double y, double x) {
   // gives pi/2 in both cases).
   const std::int64_t q = std::int64_t{ay > ax} + 2 * std::int64_t{std::signbit(x)};
   const double t = smaller / larger;  // in [0, 1]
-  // k = the nearest integer to 8t, halves up (t <= 1: the clamp only guards the tables); 16t and
-  // its truncation are exact, so that t lies in [c - 1/16, c + 1/16], within a factor 2 of c for
-  // k >= 1, and t - c is exact.
-  const std::int64_t k = std::min<std::int64_t>((static_cast<std::int64_t>(16.0 * t) + 1) >> 1, 8);
-  const double c = 0.125 * static_cast<double>(k);
+  // k = the nearest integer to 8t (ties to even), by adding and taking away 1.5 * 2^52: cheaper in
+  // the chain of dependent operations than a conversion to an integer and back. 8t is exact, so
+  // that t lies in [c - 1/16, c + 1/16], within a factor 2 of c for k >= 1, and t - c is exact.
+  // The integer k only indexes the tables (t <= 1: the clamp only guards them).
+  const double kd = (8.0 * t + kRound) - kRound;
+  const double c = 0.125 * kd;
+  const std::int64_t k = std::min<std::int64_t>(static_cast<std::int64_t>(kd), 8);
   const double n = kSign[q] * (t - c);
   const double tc = t * c;
   const double inv = 1.0 / (1.0 + tc);
@@ -80,7 +84,10 @@ inline double atan2(double y, double x) {
   // a factor 2 of n), only u tc rounds, and 1 / (1 + tc) needs few correct bits here.
   const double u_low = ((n - u) - u * tc) * inv;
   const double z = u * u;
-  const double series = u * z * (kA3 + z * (kA5 + z * (kA7 + z * (kA9 + z * (kA11 + z * kA13)))));
+  // Estrin's scheme: pairs of terms, then z^2 and z^4, half the dependent chain of Horner's.
+  const double z2 = z * z;
+  const double series =
+      (u * z) * ((kA3 + z * kA5) + z2 * ((kA7 + z * kA9) + z2 * (kA11 + z * kA13)));
   // base + u in two parts: the rounded sum and its exact error (|base| >= atan(1/8) > |u|, or
   // base = 0).
   const double base = kAtanHi[k][q];
