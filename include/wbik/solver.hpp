@@ -16,6 +16,7 @@
 #include "wbik/cost.hpp"
 #include "wbik/data.hpp"
 #include "wbik/detail/all_finite.hpp"
+#include "wbik/detail/clamp.hpp"
 #include "wbik/detail/packed_ldlt.hpp"
 #include "wbik/errors.hpp"
 #include "wbik/kinematics.hpp"
@@ -235,14 +236,8 @@ class Solver {
 
     if (options_.clamp_velocity) status.velocity_clamped = clampVelocity(qdot_);
     if (options_.clamp_position) {
-      bool clamped = false;
-      for (int i = 0; i < nv; ++i) {
-        const double free = q[i] + dt * qdot_[i];
-        const double qi = std::min(std::max(free, clamp_lower_[i]), clamp_upper_[i]);
-        clamped |= qi != free;
-        q[i] = qi;
-      }
-      status.position_clamped = clamped;
+      status.position_clamped = detail::integrateClamped(
+          q.data(), qdot_.data(), dt, clamp_lower_.data(), clamp_upper_.data(), nv);
     } else {
       q += dt * qdot_;
     }
@@ -476,9 +471,9 @@ class Solver {
   // Scales the solver's share of qdot uniformly (keeping its direction) into the velocity limits.
   bool clampVelocity(Eigen::VectorXd& qdot) const {
     // The largest |own velocity| / limit, without a branch or a division per coordinate.
-    double ratio = 0.0;
-    for (Eigen::Index i = 0; i < qdot.size(); ++i)
-      ratio = std::max(ratio, std::abs(qdot[i] - held_velocity_[i]) * inverse_velocity_limit_[i]);
+    const double ratio = detail::largestScaledDifference(qdot.data(), held_velocity_.data(),
+                                                         inverse_velocity_limit_.data(),
+                                                         static_cast<int>(qdot.size()));
     if (!(ratio > 1.0)) return false;
     const double scale = 1.0 / ratio;
     for (Eigen::Index i = 0; i < qdot.size(); ++i)
