@@ -348,7 +348,8 @@ TEST(ConeInterval, MaxStepAndSlowDownBandShapeTheRotation) {
         std::min(0.05, alpha * std::min(1.0, (max_angle - before) / (band * max_angle)));
     ASSERT_NEAR(taken, expected, 1e-12);
     ASSERT_LE(taken, previous + 1e-15);
-    ASSERT_LT(cone.displacementAngle(), max_angle);
+    // The angle closes in on the rim geometrically, so it ends within rounding of it.
+    ASSERT_LE(cone.displacementAngle(), max_angle + 1e-15);
     previous = taken;
   }
   EXPECT_LT(previous, 1e-6);

@@ -123,4 +123,22 @@ TEST(SinCos, AtAnIndexListWritesExactlyTheListedEntries) {
   }
 }
 
+// cos r and sin(r) / r from r^2 alone, over the range the great-circle step uses it for.
+TEST(SinCos, CosAndSincFromTheSquareWithinTwoUlps) {
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<double> log_angle(-9.0, std::log10(kPi / 4.0));
+  double worst = 0.0;
+  for (int k = 0; k < 200000; ++k) {
+    const double r = k == 0 ? kPi / 4.0 : std::pow(10.0, log_angle(rng));
+    double c = 0.0, sinc = 0.0;
+    wbik::detail::cosAndSinc(r * r, c, sinc);
+    worst = std::max({worst, ulps(c, std::cos(r)), ulps(sinc, std::sin(r) / r)});
+  }
+  EXPECT_LE(worst, 2.0);
+  double c = 0.0, sinc = 0.0;
+  wbik::detail::cosAndSinc(0.0, c, sinc);
+  EXPECT_EQ(c, 1.0);
+  EXPECT_EQ(sinc, 1.0);
+}
+
 }  // namespace

@@ -31,6 +31,24 @@ constexpr double kC2 = -0.5, kC4 = 1.0 / 24.0, kC6 = -1.0 / 720.0, kC8 = 1.0 / 4
                  kC16 = 1.0 / 20922789888000.0;
 }  // namespace sincos_constants
 
+/// The series at z = r^2, |r| <= pi/4: sin r = r + r z ps and cos r = 1 + z pc. Estrin's scheme:
+/// pairs of terms first, then z^2 and z^4, as the vector path does.
+inline void reducedSeries(double z, double& ps, double& pc) {
+  using namespace sincos_constants;
+  const double z2 = z * z, z4 = z2 * z2;
+  ps = ((kS3 + z * kS5) + z2 * (kS7 + z * kS9)) + z4 * ((kS11 + z * kS13) + z2 * kS15);
+  pc = ((kC2 + z * kC4) + z2 * (kC6 + z * kC8)) + z4 * ((kC10 + z * kC12) + z2 * (kC14 + z * kC16));
+}
+
+/// cos r and sin(r) / r from z = r^2 <= (pi/4)^2 alone: no square root and no reduction, for
+/// turning by the length of a vector known only through its squared length.
+inline void cosAndSinc(double z, double& cosine, double& sinc) {
+  double ps = 0.0, pc = 0.0;
+  reducedSeries(z, ps, pc);
+  cosine = 1.0 + z * pc;
+  sinc = 1.0 + z * ps;
+}
+
 /// sin and cos of one angle, with exactly the operations of the vector path below.
 inline void sinCosScalar(double x, double& s, double& c) {
   using namespace sincos_constants;
@@ -42,11 +60,8 @@ inline void sinCosScalar(double x, double& s, double& c) {
   const double kd = std::nearbyint(x * kTwoOverPi);
   const double r = ((x - kd * kPio2a) - kd * kPio2b) - kd * kPio2c;
   const double z = r * r;
-  // Estrin's scheme: pairs of terms first, then z^2 and z^4, as the vector path does.
-  const double z2 = z * z, z4 = z2 * z2;
-  const double ps = ((kS3 + z * kS5) + z2 * (kS7 + z * kS9)) + z4 * ((kS11 + z * kS13) + z2 * kS15);
-  const double pc =
-      ((kC2 + z * kC4) + z2 * (kC6 + z * kC8)) + z4 * ((kC10 + z * kC12) + z2 * (kC14 + z * kC16));
+  double ps = 0.0, pc = 0.0;
+  reducedSeries(z, ps, pc);
   const double sr = r + r * (z * ps);
   const double cr = 1.0 + z * pc;
   const int quadrant = static_cast<int>(static_cast<std::int64_t>(kd) & 3);

@@ -132,9 +132,8 @@ class ConeInterval : public DisplacementInterval {
     }
     // Rounding leaves a_rot slightly off perpendicular to a_ref, which would shorten the angle.
     rotation_axis -= rotation_axis.dot(reference_) * reference_;
-    command_ = unit_sphere::rotateAbout(rotation_axis.normalized(), sin_max_angle_, cos_max_angle_,
-                                        reference_)
-                   .normalized();
+    command_ = unit_sphere::renormalized(unit_sphere::rotateAbout(
+        rotation_axis.normalized(), sin_max_angle_, cos_max_angle_, reference_));
     // On the rim by construction: the next slow-down reads its angle without another atan2.
     angle_ = max_angle_;
     angle_command_ = command_;

@@ -40,14 +40,29 @@ inline Eigen::Vector3d anyPerpendicular(const Eigen::Vector3d& u) {
   return u.cross(Eigen::Vector3d::Unit(least)).normalized();
 }
 
+/// `v` scaled to unit length, for a `v` whose length is 1 up to rounding: one Newton step for
+/// 1 / |v| from 1, which leaves an error of the order of the square of v's, with no square root
+/// or division in the chain of dependent operations.
+inline Eigen::Vector3d renormalized(const Eigen::Vector3d& v) {
+  return (1.5 - 0.5 * v.squaredNorm()) * v;
+}
+
 /// The unit `a` moved along the great circle in the direction of the tangent `step` (step . a = 0)
-/// by the angle |step|: the exact counterpart of a + step.
+/// by the angle |step|: the exact counterpart of a + step. Steps up to pi/4 take cos |step| and
+/// sin |step| / |step| from |step|^2 alone.
 inline Eigen::Vector3d greatCircleStep(const Eigen::Vector3d& a, const Eigen::Vector3d& step) {
-  const double angle = step.norm();
-  if (angle == 0.0) return a;
-  double s = 0.0, c = 1.0;
-  detail::sinCosScalar(angle, s, c);
-  return (c * a + (s / angle) * step).normalized();
+  const double z = step.squaredNorm();
+  if (z == 0.0) return a;
+  double c = 1.0, sinc = 1.0;
+  if (z <= (0.25 * kPi) * (0.25 * kPi)) {
+    detail::cosAndSinc(z, c, sinc);
+  } else {
+    const double angle = std::sqrt(z);
+    double s = 0.0;
+    detail::sinCosScalar(angle, s, c);
+    sinc = s / angle;
+  }
+  return renormalized(c * a + sinc * step);
 }
 
 /// `v` turned by the smallest rotation that takes the unit `from` to the unit `to`: about
