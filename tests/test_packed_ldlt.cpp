@@ -92,11 +92,20 @@ struct Factorisation {
         L(i, j) = F[static_cast<std::size_t>(i * m + j)];
     return L;
   }
+  /// D, as factorLdlt leaves it on F's diagonal.
   VectorXd D() const {
     VectorXd D(m);
     for (int i = 0; i < m; ++i)
-      D[i] = 1.0 / inverse_diagonal[static_cast<std::size_t>(i)];
+      D[i] = F[static_cast<std::size_t>(i * m + i)];
     return D;
+  }
+  /// D^-1 as factorLdlt keeps it beside: the reciprocals of F's diagonal, as rounded.
+  bool inverseDiagonalIsTheReciprocalOfD() const {
+    for (int i = 0; i < m; ++i)
+      if (inverse_diagonal[static_cast<std::size_t>(i)] !=
+          1.0 / F[static_cast<std::size_t>(i * m + i)])
+        return false;
+    return true;
   }
   VectorXd solve(const VectorXd& b) const {
     VectorXd x = b;
@@ -108,7 +117,7 @@ struct Factorisation {
     return wbik::detail::traceOfInverse(m, F.data(), inverse_diagonal.data(), Y.data());
   }
   double smallestEigenvalueBound() const {
-    return wbik::detail::smallestEigenvalueBound(m, packed.data(), inverse_diagonal.data());
+    return wbik::detail::smallestEigenvalueBound(m, packed.data(), F.data());
   }
 
   int m;
@@ -307,6 +316,7 @@ void expectFactorisationMatchesEigen(const MatrixXd& A, double lambda2, std::mt1
   // L = C diag(C)^-1 and D = diag(C)^2 for A + lambda2 I = C C^T.
   const MatrixXd L = f.L();
   const VectorXd D = f.D();
+  EXPECT_TRUE(f.inverseDiagonalIsTheReciprocalOfD()) << "m = " << m;
   EXPECT_LE((L * D.asDiagonal() * L.transpose() - damped).norm(), 1e-13 * damped.norm())
       << "m = " << m;
   const Eigen::LLT<MatrixXd> llt(damped);

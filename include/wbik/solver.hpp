@@ -426,7 +426,7 @@ class Solver {
     double lambda_min = 0.0;
     bool factorized = cholesky(m, 0.0);
     if (factorized) {
-      lambda_min = detail::smallestEigenvalueBound(m, A, inverse_diagonal_.data());
+      lambda_min = detail::smallestEigenvalueBound(m, A, factor_.data());
       if (lambda_min < t * t)
         lambda_min = std::max(
             lambda_min, 1.0 / detail::traceOfInverse(m, factor_.data(), inverse_diagonal_.data(),

@@ -221,7 +221,8 @@ inline bool factorLdltFixed(const double* A, double lambda2, double* F, double* 
   return true;
 }
 
-/// A + lambda2 I = L D L^T, L unit lower in F (strict lower part), D^-1 in inverse_diagonal.
+/// A + lambda2 I = L D L^T, L unit lower in F (strict lower part), D on F's diagonal and D^-1 in
+/// inverse_diagonal.
 /// Right-looking: no square roots, and the updates of a column are independent of each other.
 /// False when not positive definite up to rounding (a pivot at or below 1e-14 (1 + |A_kk|));
 /// a singular A may pass with a pivot of rounding size, which the eigenvalue bounds then show.
@@ -259,14 +260,15 @@ inline bool factorLdlt(int m, const double* A, double lambda2, double* F, double
   }
 }
 
-/// A lower bound on the smallest eigenvalue of A = L D L^T from its pivots and diagonal alone,
-/// by the AM-GM inequality on the other m - 1 eigenvalues: det A = prod lambda_i <= lambda_min
-/// (tr A / (m - 1))^(m - 1). It is applied to A itself and to its unit-diagonal scaling
-/// S A S (S = diag(A)^-1/2, lambda_min(A) >= min_i A_ii lambda_min(S A S)), which is the tight
-/// one when a row is much heavier than the others. Free once A is factorised, and usually enough
-/// to show that a system needs no damping.
-inline double smallestEigenvalueBound(int m, const double* A, const double* inverse_diagonal) {
-  if (m == 1) return 1.0 / inverse_diagonal[0];
+/// A lower bound on the smallest eigenvalue of A = L D L^T from its pivots (the diagonal of F,
+/// as factorLdlt leaves it) and diagonal alone, by the AM-GM inequality on the other m - 1
+/// eigenvalues: det A = prod lambda_i <= lambda_min (tr A / (m - 1))^(m - 1). It is applied to A
+/// itself and to its unit-diagonal scaling S A S (S = diag(A)^-1/2, lambda_min(A) >= min_i A_ii
+/// lambda_min(S A S)), which is the tight one when a row is much heavier than the others. Free
+/// once A is factorised (its divisions need only A), and usually enough to show that a system
+/// needs no damping.
+inline double smallestEigenvalueBound(int m, const double* A, const double* F) {
+  if (m == 1) return F[0];
   double trace = 0.0, smallest_diagonal = A[0];
   for (int i = 0; i < m; ++i) {
     trace += A[i * m + i];
@@ -276,12 +278,12 @@ inline double smallestEigenvalueBound(int m, const double* A, const double* inve
   // Products of factors near 1, so that neither under- nor overflows for large m.
   const double scale = k / trace;
   const double unit_scale = k / static_cast<double>(m);
-  double plain = 1.0 / inverse_diagonal[0];
-  double scaled = smallest_diagonal / (A[0] * inverse_diagonal[0]);
+  double plain = F[0];
+  double scaled = (smallest_diagonal / A[0]) * F[0];
   for (int i = 1; i < m; ++i) {
-    const double pivot = 1.0 / inverse_diagonal[i];
+    const double pivot = F[i * m + i];
     plain *= scale * pivot;
-    scaled *= unit_scale * pivot / A[i * m + i];
+    scaled *= (unit_scale / A[i * m + i]) * pivot;
   }
   const double bound = std::max(plain, scaled);
   return std::isfinite(bound) && bound > 0.0 ? bound : 0.0;
