@@ -1,8 +1,10 @@
 // The solver's packed dense kernels (wbik/detail/packed_ldlt.hpp) against Eigen's own dense
-// products and decompositions: B B^T, L D L^T (vs LLT/LDLT), solves, trace(A^-1) and the lower
-// bound on the smallest eigenvalue (vs SelfAdjointEigenSolver), for every size 1..13.
+// decompositions: L D L^T (vs LLT/LDLT), solves, trace(A^-1) and the lower bound on the smallest
+// eigenvalue (vs SelfAdjointEigenSolver), for every size 1..13.
 
 #include "wbik/detail/packed_ldlt.hpp"
+
+#include "wbik/detail/weighted_gram.hpp"
 
 #include <gtest/gtest.h>
 
@@ -125,165 +127,25 @@ struct Factorisation {
   bool ok = false;
 };
 
-/// Column counts of B tried for each size m: fewer than 4, odd, around m and well above it.
-std::vector<int> columnCounts(int m) {
-  return {0, 1, 2, 3, 4, 5, 7, m, m + 1, m + 3, 2 * m + 5, 31};
-}
-
 double conditionNumber(const MatrixXd& A) {
   const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(A, Eigen::EigenvaluesOnly);
   return eig.eigenvalues().maxCoeff() / eig.eigenvalues().minCoeff();
 }
 
-// ---- dot products ----
-
-TEST(PackedLdlt, DotProductsMatchEigenForEveryLengthAndAlignment) {
-  std::mt19937 rng(1);
-  for (int n = 0; n <= 21; ++n) {
-    for (int offset = 0; offset < 2; ++offset) {  // unaligned starts as well
-      const MatrixXd rows = randomMatrix(4, n + 1, rng);
-      // Rows copied into one buffer each, starting at `offset`: row r at buffer[r] + offset.
-      std::vector<std::vector<double>> buffer(
-          4, std::vector<double>(static_cast<std::size_t>(n + 2), kNaN));
-      for (int r = 0; r < 4; ++r)
-        for (int k = 0; k < n; ++k)
-          buffer[std::size_t(r)][std::size_t(k + offset)] = rows(r, k);
-      const double* a0 = buffer[0].data() + offset;
-      const double* a1 = buffer[1].data() + offset;
-      const double* b0 = buffer[2].data() + offset;
-      const double* b1 = buffer[3].data() + offset;
-      auto reference = [&](int r, int s) { return rows.row(r).head(n).dot(rows.row(s).head(n)); };
-      auto tolerance = [&](int r, int s) {
-        return 4.0 * (n + 1) * kEps * rows.row(r).head(n).norm() * rows.row(s).head(n).norm();
-      };
-      EXPECT_NEAR(wbik::detail::dotProduct(a0, b0, n), reference(0, 2), tolerance(0, 2))
-          << "n = " << n;
-      EXPECT_NEAR(wbik::detail::dotProduct(a1, a1, n), reference(1, 1), tolerance(1, 1))
-          << "n = " << n;
-      double out[4] = {kNaN, kNaN, kNaN, kNaN};
-      wbik::detail::dotProducts2x2(a0, a1, b0, b1, n, out);
-      EXPECT_NEAR(out[0], reference(0, 2), tolerance(0, 2)) << "n = " << n;
-      EXPECT_NEAR(out[1], reference(0, 3), tolerance(0, 3)) << "n = " << n;
-      EXPECT_NEAR(out[2], reference(1, 2), tolerance(1, 2)) << "n = " << n;
-      EXPECT_NEAR(out[3], reference(1, 3), tolerance(1, 3)) << "n = " << n;
-    }
-  }
-}
-
-TEST(PackedLdlt, DotProductsOfNothingAreZero) {
-  const double a[2] = {kNaN, kNaN};
-  EXPECT_EQ(wbik::detail::dotProduct(a, a, 0), 0.0);
-  double out[4] = {kNaN, kNaN, kNaN, kNaN};
-  wbik::detail::dotProducts2x2(a, a, a, a, 0, out);
-  for (double v : out)
-    EXPECT_EQ(v, 0.0);
-}
-
-TEST(PackedLdlt, DotProductsAreExactOnSmallIntegers) {
-  // Integer products and sums far below 2^53 are exact in any summation order.
-  std::mt19937 rng(2);
-  std::uniform_int_distribution<int> digit(-9, 9);
-  for (int n = 0; n <= 17; ++n) {
-    const std::size_t size = static_cast<std::size_t>(n);
-    std::vector<double> a0(size), a1(size), b0(size), b1(size);
-    double e00 = 0, e01 = 0, e10 = 0, e11 = 0;
-    for (std::size_t k = 0; k < size; ++k) {
-      a0[k] = digit(rng);
-      a1[k] = digit(rng);
-      b0[k] = digit(rng);
-      b1[k] = digit(rng);
-      e00 += a0[k] * b0[k];
-      e01 += a0[k] * b1[k];
-      e10 += a1[k] * b0[k];
-      e11 += a1[k] * b1[k];
-    }
-    EXPECT_EQ(wbik::detail::dotProduct(a0.data(), b0.data(), n), e00);
-    double out[4];
-    wbik::detail::dotProducts2x2(a0.data(), a1.data(), b0.data(), b1.data(), n, out);
-    EXPECT_EQ(out[0], e00);
-    EXPECT_EQ(out[1], e01);
-    EXPECT_EQ(out[2], e10);
-    EXPECT_EQ(out[3], e11);
-  }
-}
-
-// ---- A = B B^T ----
-
-// B stored row by row with `stride` >= n; the padding between rows is NaN, so reading past the
-// n entries of a row shows up. Returns the packed A (entries not written stay at `sentinel`).
-std::vector<double> gram(const MatrixXd& B, Eigen::Index stride, double sentinel) {
-  const int m = static_cast<int>(B.rows());
-  const Eigen::Index n = B.cols();
-  std::vector<double> bt(static_cast<std::size_t>(std::max<Eigen::Index>(m * stride, 1)), kNaN);
-  for (int i = 0; i < m; ++i)
-    for (Eigen::Index k = 0; k < n; ++k)
-      bt[static_cast<std::size_t>(i * stride + k)] = B(i, k);
-  std::vector<double> A(static_cast<std::size_t>(m * m), sentinel);
-  wbik::detail::gramLower(m, bt.data(), stride, n, A.data());
+/// B B^T as the solver forms it (detail::weightedGram over every column of B, unit weights, a
+/// zero gradient row): the packed m x m lower triangle; entries not written stay at `sentinel`.
+std::vector<double> gram(const MatrixXd& B, double sentinel) {
+  const int m = static_cast<int>(B.rows()), n = static_cast<int>(B.cols());
+  std::vector<int> columns(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k)
+    columns[static_cast<std::size_t>(k)] = k;
+  const std::vector<double> weights(static_cast<std::size_t>(n), 1.0);
+  const std::vector<double> gradient(static_cast<std::size_t>(n), 0.0);
+  std::vector<double> A(static_cast<std::size_t>((m + 1) * (m + 1)), sentinel);
+  wbik::detail::weightedGram(m, B.data(), m, columns.data(), weights.data(), n, gradient.data(),
+                             A.data());
+  A.resize(static_cast<std::size_t>(m * m));
   return A;
-}
-
-void expectGramMatchesEigen(const MatrixXd& B, Eigen::Index stride) {
-  const int m = static_cast<int>(B.rows());
-  const Eigen::Index n = B.cols();
-  const std::vector<double> A = gram(B, stride, kNaN);
-  const MatrixXd reference = B * B.transpose();
-  // Only the lower triangle is specified.
-  for (int i = 0; i < m; ++i)
-    for (int j = 0; j <= i; ++j) {
-      const double tolerance =
-          4.0 * static_cast<double>(n + 1) * kEps * B.row(i).norm() * B.row(j).norm();
-      EXPECT_NEAR(A[static_cast<std::size_t>(i * m + j)], reference(i, j), tolerance)
-          << "m = " << m << ", n = " << n << ", stride = " << stride << ", (" << i << ", " << j
-          << ")";
-    }
-}
-
-TEST(PackedLdlt, GramLowerMatchesEigenForEverySize) {
-  std::mt19937 rng(3);
-  for (int m = 1; m <= kMaxSize; ++m)
-    for (int n : columnCounts(m))
-      for (int trial = 0; trial < 3; ++trial) {
-        const MatrixXd B = randomMatrix(m, n, rng);
-        expectGramMatchesEigen(B, n);
-      }
-}
-
-TEST(PackedLdlt, GramLowerReadsOnlyNEntriesOfEachRowAtAnyStride) {
-  std::mt19937 rng(4);
-  for (int m = 1; m <= kMaxSize; ++m)
-    for (int n : columnCounts(m))
-      for (Eigen::Index extra : {1, 2, 5}) {
-        const MatrixXd B = randomMatrix(m, n, rng);
-        expectGramMatchesEigen(B, n + extra);
-      }
-}
-
-TEST(PackedLdlt, GramLowerOfNoColumnsIsZero) {
-  for (int m = 1; m <= kMaxSize; ++m) {
-    const std::vector<double> A = gram(MatrixXd(m, 0), 3, kNaN);
-    for (int i = 0; i < m; ++i)
-      for (int j = 0; j <= i; ++j)
-        EXPECT_EQ(A[static_cast<std::size_t>(i * m + j)], 0.0) << "m = " << m;
-  }
-}
-
-TEST(PackedLdlt, GramLowerIsExactOnSmallIntegers) {
-  std::mt19937 rng(5);
-  std::uniform_int_distribution<int> digit(-9, 9);
-  for (int m = 1; m <= kMaxSize; ++m)
-    for (int n : columnCounts(m)) {
-      MatrixXd B(m, n);
-      for (int i = 0; i < m; ++i)
-        for (int k = 0; k < n; ++k)
-          B(i, k) = digit(rng);
-      const std::vector<double> A = gram(B, n + 1, kNaN);
-      const MatrixXd reference = B * B.transpose();
-      for (int i = 0; i < m; ++i)
-        for (int j = 0; j <= i; ++j)
-          EXPECT_EQ(A[static_cast<std::size_t>(i * m + j)], reference(i, j))
-              << "m = " << m << ", n = " << n;
-    }
 }
 
 // ---- L D L^T, solves, trace of the inverse ----
@@ -454,7 +316,7 @@ MatrixXd rankDeficientGram(int m, int n, int p, std::mt19937& rng) {
     B.topRows(n) = scale.asDiagonal() * randomOrthogonal(p, rng).topRows(n);
     B.bottomRows(m - n) = randomMatrix(m - n, n, rng) * B.topRows(n);
   }
-  const std::vector<double> packed = gram(B, p, 0.0);
+  const std::vector<double> packed = gram(B, 0.0);
   return unpackLower(m, packed.data());
 }
 
@@ -470,7 +332,7 @@ TEST(PackedLdlt, FactorRejectsSingularGramMatrices) {
         // Generic random B with n < m columns, up to rank m - 3 (see the next test for more).
         if (n <= m - 3) {
           const MatrixXd B = randomMatrix(m, n, rng);
-          const std::vector<double> packed = gram(B, n, 0.0);
+          const std::vector<double> packed = gram(B, 0.0);
           EXPECT_FALSE(Factorisation(unpackLower(m, packed.data()), 0.0).ok)
               << "m = " << m << ", rank " << n;
           EXPECT_FALSE(Factorisation(B * B.transpose(), 0.0).ok) << "m = " << m << ", rank " << n;
@@ -498,7 +360,7 @@ TEST(PackedLdlt, SingularGramMatricesThatPassTheFactorisationStillLookSingular) 
       if (n < 0) continue;
       for (int trial = 0; trial < 100; ++trial) {
         const MatrixXd B = randomMatrix(m, n, rng);
-        const std::vector<double> packed = gram(B, n, 0.0);
+        const std::vector<double> packed = gram(B, 0.0);
         const MatrixXd A = unpackLower(m, packed.data());
         const Factorisation f(A, 0.0);
         ++total;

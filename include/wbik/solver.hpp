@@ -18,6 +18,7 @@
 #include "wbik/detail/all_finite.hpp"
 #include "wbik/detail/clamp.hpp"
 #include "wbik/detail/packed_ldlt.hpp"
+#include "wbik/detail/weighted_gram.hpp"
 #include "wbik/errors.hpp"
 #include "wbik/kinematics.hpp"
 #include "wbik/model.hpp"
@@ -124,7 +125,6 @@ class Solver {
     clamp_upper_.setZero(nv);
     updateActiveColumns();
     jacobian_.setZero(m, nv);
-    scaled_.setZero(nv + 1, m + 1);  // one spare row: the padding of an odd column count
     system_.setZero((m + 1) * (m + 1));
     factor_.setZero(m * m);
     inverse_factor_.setZero(m * m);
@@ -281,12 +281,12 @@ class Solver {
   const Eigen::VectorXd& taskGradient() const { return task_gradient_; }
 
  private:
-  // The columns one kind of solve works on: those packed into B (with their W^-1/2) and those
-  // that move by the null-space term alone. step() leaves out the columns no task writes;
-  // solve() takes a user's J and packs every active column.
+  // The columns one kind of solve works on: those that enter J W^-1 J^T and the products of
+  // q-dot ("packed", with their W^-1) and those that move by the null-space term alone. step()
+  // leaves out the columns no task writes; solve() takes a user's J and packs every active one.
   struct ColumnSet {
     std::vector<int> packed, gradient_only;
-    Eigen::VectorXd root_weight;
+    Eigen::VectorXd weight;  // W^-1 of each packed column
   };
 
   static void validate(const SolverOptions& o) {
@@ -356,37 +356,10 @@ class Solver {
       clamp_upper_[c] = clamped ? model_.upperLimits()[c] : inf;
     }
     for (ColumnSet* set : {&step_columns_, &solve_columns_}) {
-      set->root_weight.resize(static_cast<Eigen::Index>(set->packed.size()));
+      set->weight.resize(static_cast<Eigen::Index>(set->packed.size()));
       for (std::size_t k = 0; k < set->packed.size(); ++k)
-        set->root_weight[static_cast<Eigen::Index>(k)] = std::sqrt(active_weight_[set->packed[k]]);
+        set->weight[static_cast<Eigen::Index>(k)] = active_weight_[set->packed[k]];
     }
-  }
-
-  // Packs B^T = (J W^-1/2)^T over the packed columns, one column of J at a time: row i of B is
-  // column i of scaled_, contiguous for the dot products of A = B B^T. Column m holds W^-1/2 g,
-  // so that the same products give J W^-1 g (eq. 9) as an extra row of A. An odd column count
-  // is padded with a zero entry, so that the products run over an even length.
-  void packScaledJacobian(int m, const Eigen::Ref<const Eigen::VectorXd>& gradient,
-                          const ColumnSet& columns) {
-    const Eigen::Index na = columns.root_weight.size();
-    const Eigen::Index ld = scaled_.outerStride();
-    const double* J = jacobian_.data();
-    const Eigen::Index stride = jacobian_.outerStride();
-    double* out = scaled_.data();
-    detail::withFixedSize(m, [&](auto size) {
-      const int rows = decltype(size)::value > 0 ? decltype(size)::value : m;
-      for (Eigen::Index k = 0; k < na; ++k) {
-        const int c = columns.packed[static_cast<std::size_t>(k)];
-        const double r = columns.root_weight[k];
-        const double* Jc = J + c * stride;
-        for (int i = 0; i < rows; ++i)
-          out[k + i * ld] = r * Jc[i];
-        out[k + rows * ld] = r * gradient[c];
-      }
-      if (na % 2 != 0)
-        for (int i = 0; i <= rows; ++i)
-          out[na + i * ld] = 0.0;
-    });
   }
 
   // Factorises J W^-1 J^T (+ row softness + singularity damping) as L D L^T: rows packed with
@@ -398,12 +371,12 @@ class Solver {
       status.min_singular_value = std::numeric_limits<double>::infinity();
       return true;
     }
-    packScaledJacobian(m, gradient, columns);
-    // Lower triangle of A = B B^T, row-major packed: A[i m + j], j <= i; then row m, B W^-1/2 g.
+    // Lower triangle of A = J W^-1 J^T over the packed columns, row-major packed: A[i m + j],
+    // j <= i; then row m, J W^-1 g (eq. 9), from the same sum of outer products.
     double* A = system_.data();
-    // An even length (the padding entry is zero) leaves the dot products no scalar remainder.
-    const Eigen::Index length = (columns.root_weight.size() + 1) / 2 * 2;
-    detail::gramLower(m + 1, m, scaled_.data(), scaled_.outerStride(), length, A);
+    detail::weightedGram(m, jacobian_.data(), jacobian_.outerStride(), columns.packed.data(),
+                         columns.weight.data(), static_cast<int>(columns.packed.size()),
+                         gradient.data(), A);
     for (int i = 0; i < m; ++i)
       weighted_task_gradient_[i] = A[m * m + i];
     // A non-finite entry in an active column reaches its row's diagonal (a sum of squares);
@@ -535,7 +508,7 @@ class Solver {
   std::vector<int> held_columns_;
   Eigen::VectorXd active_weight_, clamp_lower_, clamp_upper_;
   Eigen::VectorXd inverse_velocity_limit_;
-  Eigen::MatrixXd jacobian_, scaled_;
+  Eigen::MatrixXd jacobian_;
   // capacity^2 entries each; the first m^2 hold the packed m x m matrices of the current step.
   Eigen::VectorXd system_, factor_, inverse_factor_, inverse_diagonal_;
   Eigen::VectorXd softness_, task_error_, task_velocity_, task_gradient_, work_m_, power_vector_;

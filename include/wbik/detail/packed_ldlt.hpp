@@ -1,121 +1,19 @@
 #pragma once
-// The small dense kernels of the solver: A = B B^T, its L D L^T factorisation, a lower bound on
-// its smallest eigenvalue, trace(A^-1) and solves, on row-major packed m x m storage (entry
-// (i, j) at i * m + j). The systems are small (a few to a few dozen rows), so what counts is the
-// length of the chains of dependent operations and the number of loads, not the flop count.
+// The small dense kernels of the solver: the L D L^T factorisation of A = J W^-1 J^T (formed by
+// detail/weighted_gram.hpp), a lower bound on its smallest eigenvalue, trace(A^-1) and solves, on
+// row-major packed m x m storage (entry (i, j) at i * m + j). The systems are small (a few to a
+// few dozen rows), so what counts is the length of the chains of dependent operations and the
+// number of loads, not the flop count.
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
+#include "wbik/detail/compiler.hpp"
 
 namespace wbik {
 namespace detail {
-
-/// Dot product with four independent partial sums.
-inline double dotProduct(const double* a, const double* b, Eigen::Index n) {
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-  Eigen::Index k = 0;
-  for (; k + 4 <= n; k += 4) {
-    s0 += a[k] * b[k];
-    s1 += a[k + 1] * b[k + 1];
-    s2 += a[k + 2] * b[k + 2];
-    s3 += a[k + 3] * b[k + 3];
-  }
-  for (; k < n; ++k)
-    s0 += a[k] * b[k];
-  return (s0 + s2) + (s1 + s3);
-}
-
-/// The four dot products of rows a0, a1 with rows b0, b1 (n entries each), loading every row
-/// once: out = {a0.b0, a0.b1, a1.b0, a1.b1}.
-inline void dotProducts2x2(const double* a0, const double* a1, const double* b0, const double* b1,
-                           Eigen::Index n, double* out) {
-  Eigen::Index k = 0;
-  double v00 = 0.0, v01 = 0.0, v10 = 0.0, v11 = 0.0;
-#if defined(__SSE2__)
-  __m128d s00 = _mm_setzero_pd(), s01 = s00, s10 = s00, s11 = s00;
-  for (; k + 2 <= n; k += 2) {
-    const __m128d x0 = _mm_loadu_pd(a0 + k), x1 = _mm_loadu_pd(a1 + k);
-    const __m128d y0 = _mm_loadu_pd(b0 + k), y1 = _mm_loadu_pd(b1 + k);
-    s00 = _mm_add_pd(s00, _mm_mul_pd(x0, y0));
-    s01 = _mm_add_pd(s01, _mm_mul_pd(x0, y1));
-    s10 = _mm_add_pd(s10, _mm_mul_pd(x1, y0));
-    s11 = _mm_add_pd(s11, _mm_mul_pd(x1, y1));
-  }
-  double lanes[8];
-  _mm_storeu_pd(lanes, s00);
-  _mm_storeu_pd(lanes + 2, s01);
-  _mm_storeu_pd(lanes + 4, s10);
-  _mm_storeu_pd(lanes + 6, s11);
-  v00 = lanes[0] + lanes[1];
-  v01 = lanes[2] + lanes[3];
-  v10 = lanes[4] + lanes[5];
-  v11 = lanes[6] + lanes[7];
-#endif
-  for (; k < n; ++k) {
-    v00 += a0[k] * b0[k];
-    v01 += a0[k] * b1[k];
-    v10 += a1[k] * b0[k];
-    v11 += a1[k] * b1[k];
-  }
-  out[0] = v00;
-  out[1] = v01;
-  out[2] = v10;
-  out[3] = v11;
-}
-
-/// Lower triangle of A = B B^T (j <= i) into A[i * ld + j], B (rows x n) given by its rows: row i
-/// at bt + i * stride. Pairs of rows against pairs of rows, so that each loaded entry is used
-/// twice. With ld = rows - 1 the last row lands after the (rows - 1)^2 entries of the others: the
-/// solver appends the weighted gradient to B that way and gets J W^-1 g from the same products.
-inline void gramLower(int rows, int ld, const double* bt, Eigen::Index stride, Eigen::Index n,
-                      double* A) {
-  int i = 0;
-  double d[4];
-  for (; i + 2 <= rows; i += 2) {
-    const double* a0 = bt + i * stride;
-    for (int j = 0; j <= i; j += 2) {
-      const double* b0 = bt + j * stride;
-      dotProducts2x2(a0, a0 + stride, b0, b0 + stride, n, d);
-      A[i * ld + j] = d[0];
-      if (j < i) A[i * ld + j + 1] = d[1];
-      A[(i + 1) * ld + j] = d[2];
-      A[(i + 1) * ld + j + 1] = d[3];
-    }
-  }
-  if (i < rows) {
-    const double* a0 = bt + i * stride;
-    int j = 0;
-    for (; j + 2 <= i; j += 2) {
-      const double* b0 = bt + j * stride;
-      dotProducts2x2(a0, a0, b0, b0 + stride, n, d);
-      A[i * ld + j] = d[0];
-      A[i * ld + j + 1] = d[1];
-    }
-    for (; j <= i; ++j)
-      A[i * ld + j] = dotProduct(a0, bt + j * stride, n);
-  }
-}
-
-/// gramLower into the row-major packed m x m lower triangle (ld = m).
-inline void gramLower(int m, const double* bt, Eigen::Index stride, Eigen::Index n, double* A) {
-  gramLower(m, m, bt, stride, n, A);
-}
-
-// Loops of a compile-time trip count unrolled completely, so that the kernels of a fixed size keep
-// the matrix in registers and lose their loop control.
-#if defined(__clang__)
-#define WBIK_UNROLL _Pragma("unroll")
-#elif defined(__GNUC__)
-#define WBIK_UNROLL _Pragma("GCC unroll 16")
-#else
-#define WBIK_UNROLL
-#endif
 
 /// The sizes up to which factorLdlt and solveLdlt run a kernel compiled for that size.
 constexpr int kMaxFixedSize = 12;

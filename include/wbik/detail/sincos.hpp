@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "wbik/detail/compiler.hpp"
+
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -128,12 +130,6 @@ enum PairIndex : int {
   kOnePair
 };
 }  // namespace sincos_constants
-#endif
-
-#if defined(__GNUC__) || defined(__clang__)
-#define WBIK_ALWAYS_INLINE inline __attribute__((always_inline))
-#else
-#define WBIK_ALWAYS_INLINE inline
 #endif
 
 /// Angles at consecutive positions: entry i is x[i].
