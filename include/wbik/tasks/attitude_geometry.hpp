@@ -10,7 +10,6 @@
 #include <string>
 
 #include "wbik/data.hpp"
-#include "wbik/detail/atan2.hpp"
 #include "wbik/model.hpp"
 
 namespace wbik {
@@ -30,12 +29,6 @@ inline Eigen::Vector3d unitOrThrow(const Eigen::Vector3d& v, const std::string& 
   if (!v.allFinite() || n < 1e-12)
     throw std::invalid_argument(what + " must be finite and non-zero");
   return v / n;
-}
-
-/// The angle between unit vectors a and b in [0, pi]; atan2 keeps full accuracy near 0 and pi,
-/// exactly where acos(a.b) loses half of the digits.
-inline double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return detail::atan2(a.cross(b).norm(), a.dot(b));
 }
 
 /// `angle` moved into (-pi, pi] by whole turns.
