@@ -8,6 +8,7 @@
 
 #include "wbik/data.hpp"
 #include "wbik/detail/all_finite.hpp"
+#include "wbik/kinematics.hpp"
 #include "wbik/model.hpp"
 
 namespace wbik {
@@ -69,12 +70,9 @@ class Task {
   bool columnsOfFramesRead(const Model& model, std::vector<int>& columns) const {
     std::vector<int> frames;
     if (!framesRead(frames)) return false;
-    for (int f : frames) {
-      if (f < 0) continue;
-      for (int j = model.frame(f).parent_joint; j >= 0;
-           j = model.parents()[static_cast<std::size_t>(j)])
-        columns.push_back(model.jointDofs()[static_cast<std::size_t>(j)]);
-    }
+    const KinematicSubset subset(model, frames);
+    for (int j : subset.joints())
+      columns.push_back(model.jointDofs()[static_cast<std::size_t>(j)]);
     return true;
   }
 
