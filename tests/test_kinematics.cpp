@@ -952,24 +952,6 @@ bool contains(const std::vector<int>& v, int x) {
   return std::find(v.begin(), v.end(), x) != v.end();
 }
 
-/// Every joint position, sine, cosine, pose (rotation and translation blocks) and axis set to NaN.
-void fillWithNaN(wbik::Data& data) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  data.joint_position.setConstant(nan);
-  data.joint_sin.setConstant(nan);
-  data.joint_cos.setConstant(nan);
-  for (Isometry3d& T : data.joint_pose) {
-    T.linear().setConstant(nan);
-    T.translation().setConstant(nan);
-  }
-  for (Vector3d& a : data.joint_axis)
-    a.setConstant(nan);
-  for (Isometry3d& T : data.frame_pose) {
-    T.linear().setConstant(nan);
-    T.translation().setConstant(nan);
-  }
-}
-
 bool isAllNaN(const Isometry3d& T) {
   return T.linear().array().isNaN().all() && T.translation().array().isNaN().all();
 }
@@ -1052,7 +1034,7 @@ void expectSubsetForwardKinematicsMatchesFullPass(const wbik::Model& model,
                                                   const std::vector<int>& frames, unsigned seed) {
   const wbik::KinematicSubset subset(model, frames);
   wbik::Data full(model), partial(model);
-  fillWithNaN(partial);
+  wbik_test::fillWithNaN(partial);
   std::mt19937 rng(seed);
   for (int trial = 0; trial < 100; ++trial) {
     const Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
@@ -1118,7 +1100,7 @@ TEST(ForwardKinematicsOnASubset, OfTheWholeModelIsTheFullPass) {
   const wbik::Model& model = wbik_test::asimo();
   const wbik::KinematicSubset subset(model);
   wbik::Data full(model), partial(model);
-  fillWithNaN(partial);
+  wbik_test::fillWithNaN(partial);
   std::mt19937 rng(231);
   for (int trial = 0; trial < 20; ++trial) {
     const Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);

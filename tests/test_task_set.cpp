@@ -258,24 +258,6 @@ namespace {
 
 using TaskFactory = std::function<std::unique_ptr<wbik::Task>()>;
 
-/// Every joint position, pose (rotation and translation blocks) and axis set to NaN.
-void fillWithNaN(wbik::Data& data) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  data.joint_position.setConstant(nan);
-  data.joint_sin.setConstant(nan);
-  data.joint_cos.setConstant(nan);
-  for (Eigen::Isometry3d& T : data.joint_pose) {
-    T.linear().setConstant(nan);
-    T.translation().setConstant(nan);
-  }
-  for (Eigen::Vector3d& a : data.joint_axis)
-    a.setConstant(nan);
-  for (Eigen::Isometry3d& T : data.frame_pose) {
-    T.linear().setConstant(nan);
-    T.translation().setConstant(nan);
-  }
-}
-
 bool contains(const std::vector<int>& v, int x) {
   return std::find(v.begin(), v.end(), x) != v.end();
 }
@@ -290,7 +272,7 @@ std::vector<int> expectSubsetSuffices(const wbik::Model& model, const TaskFactor
   EXPECT_TRUE(on_subset->framesRead(frames)) << on_subset->name();
   const wbik::KinematicSubset subset(model, frames);
   wbik::Data full(model), partial(model);
-  fillWithNaN(partial);
+  wbik_test::fillWithNaN(partial);
   // The columns it declares (Task::columnsWritten) hold every non-zero entry of its Jacobian.
   std::vector<int> columns;
   EXPECT_TRUE(on_full->columnsWritten(model, columns)) << on_full->name();
@@ -552,7 +534,7 @@ TEST_F(FramesReadOnAsimo, TaskSetKnowsItsFramesUnlessOneTaskMayReadAny) {
     // Every listed frame set together is enough for every task of the set.
     const wbik::KinematicSubset subset(m, frames);
     wbik::Data full(m), partial(m);
-    fillWithNaN(partial);
+    wbik_test::fillWithNaN(partial);
     Eigen::MatrixXd J_full(set.maxDim(), m.nv()), J_subset(set.maxDim(), m.nv());
     for (const Eigen::VectorXd& q : randomConfigurations(m, 361, 20)) {
       wbik::forwardKinematics(m, full, q);

@@ -1,14 +1,17 @@
 #pragma once
-// Shared helpers of the tests: models, random configurations, finite differences.
+// Shared helpers of the tests: models, random configurations, finite differences, poisoned Data.
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <random>
 #include <string>
 
+#include "wbik/data.hpp"
 #include "wbik/model.hpp"
 #include "wbik/random_configuration.hpp"
 #include "wbik/urdf.hpp"
@@ -45,6 +48,25 @@ inline Eigen::MatrixXd finiteDifferenceJacobian(
     J.col(i) = (f(xp) - f(xm)) / (2.0 * h);
   }
   return J;
+}
+
+/// Every joint position, sine, cosine, pose (rotation and translation blocks) and axis set to
+/// NaN, so that what a computation leaves untouched shows.
+inline void fillWithNaN(wbik::Data& data) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  data.joint_position.setConstant(nan);
+  data.joint_sin.setConstant(nan);
+  data.joint_cos.setConstant(nan);
+  for (Eigen::Isometry3d& T : data.joint_pose) {
+    T.linear().setConstant(nan);
+    T.translation().setConstant(nan);
+  }
+  for (Eigen::Vector3d& a : data.joint_axis)
+    a.setConstant(nan);
+  for (Eigen::Isometry3d& T : data.frame_pose) {
+    T.linear().setConstant(nan);
+    T.translation().setConstant(nan);
+  }
 }
 
 }  // namespace wbik_test
