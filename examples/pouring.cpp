@@ -149,20 +149,38 @@ void writeCsv(const std::string& dir, int index, const wbik::Model& model,
   }
 }
 
-std::string json(const std::vector<std::pair<int, CaseResult>>& results, double reference_peak) {
+std::string json(const wbik::Model& model, const std::vector<std::pair<int, CaseResult>>& results,
+                 double reference_peak) {
   std::ostringstream o;
   o.precision(10);
+  auto vector = [&o](const Eigen::Vector3d& v) {
+    o << "[" << v.x() << "," << v.y() << "," << v.z() << "]";
+  };
   o << "{\"cases\":[";
   for (std::size_t i = 0; i < results.size(); ++i) {
     const CaseResult& r = results[i].second;
+    const std::string closest =
+        r.closest_limit_coordinate < 0
+            ? ""
+            : model.dofNames()[static_cast<std::size_t>(r.closest_limit_coordinate)];
     o << (i ? "," : "") << "{\"case\":" << results[i].first << ",\"peak_cost\":" << r.peak_cost
+      << ",\"peak_cost_time\":" << r.peak_cost_time
       << ",\"peak_cost_ratio\":" << r.peak_cost / reference_peak
       << ",\"max_relpos_error_mm\":" << r.max_relpos_error_mm
       << ",\"max_inclination_error_deg\":" << r.max_inclination_error_deg
       << ",\"max_glass_axis_error_deg\":" << r.max_glass_axis_error_deg
       << ",\"max_interval_violation\":" << r.max_interval_violation
       << ",\"joint_limit_violations\":" << r.joint_limit_violations
-      << ",\"max_joint_accel_rad_s2\":" << r.max_joint_accel << "}";
+      << ",\"min_limit_distance\":" << r.min_limit_distance << ",\"closest_limit_coordinate\":\""
+      << closest << "\""
+      << ",\"closest_limit_time\":" << r.closest_limit_time
+      << ",\"max_joint_accel_rad_s2\":" << r.max_joint_accel
+      << ",\"max_glass_tilt_deg\":" << r.max_glass_tilt_deg << ",\"max_box_use\":";
+    vector(r.max_box_use);
+    o << ",\"glass_travel_mm\":";
+    vector(r.glass_travel_mm);
+    o << ",\"glass_height_min\":" << r.glass_height_min
+      << ",\"glass_height_max\":" << r.glass_height_max << "}";
   }
   o << "]}\n";
   return o.str();
@@ -171,60 +189,23 @@ std::string json(const std::vector<std::pair<int, CaseResult>>& results, double 
 void printTable(const std::vector<std::pair<int, CaseResult>>& results, double reference_peak) {
   std::printf(
       "case  cone  xy    z     peak cost  ratio   relpos err  incl err  glass err  interval  "
-      "limit  max|qdd|   glass tilt\n"
+      "limit    max|qdd|   glass tilt\n"
       "      [deg] [mm]  [mm]             to 1    [mm]        [deg]     [deg]      viol.     "
-      "viol.  [rad/s^2]  [deg]\n");
+      "dist.    [rad/s^2]  [deg]\n");
   for (const auto& [index, r] : results)
     std::printf(
-        "%-5d %-5.0f %-5.0f %-5.0f %-10.4f %-7.3f %-11.4f %-9.4f %-10.4f %-9.2g %-6d %-10.2f "
+        "%-5d %-5.0f %-5.0f %-5.0f %-10.4f %-7.3f %-11.4f %-9.4f %-10.4f %-9.2g %-8.4f %-10.2f "
         "%.1f\n",
         index, r.intervals.cone_deg, r.intervals.xy_mm, r.intervals.z_mm, r.peak_cost,
         r.peak_cost / reference_peak, r.max_relpos_error_mm, r.max_inclination_error_deg,
-        r.max_glass_axis_error_deg, r.max_interval_violation, r.joint_limit_violations,
+        r.max_glass_axis_error_deg, r.max_interval_violation, r.min_limit_distance,
         r.max_joint_accel, r.max_glass_tilt_deg);
 }
 
-double caseFourRatio(const std::string& path, const ModelChoices& choices,
-                     const Settings& settings) {
-  const wbik::Model model = makeModel(path, choices);
-  const auto cases = paperCases();
-  return run(model, cases[3], settings).peak_cost / run(model, cases[0], settings).peak_cost;
-}
-
 void sensitivity(const Arguments& a) {
-  struct Row {
-    std::string name;
-    ModelChoices choices;
-    Settings settings;
-  };
-  std::vector<Row> rows;
-  const ModelChoices base;
-  rows.push_back({"as built (see docs/pouring.md)", base, a.settings});
-  auto with = [&](const std::string& name, auto change) {
-    Row r{name, base, a.settings};
-    change(r.choices, r.settings);
-    rows.push_back(r);
-  };
-  with("wrist rotation +-1.6 rad", [](ModelChoices& c, Settings&) { c.wrist_range = 1.6; });
-  with("shoulder yaw +-1.6 rad", [](ModelChoices& c, Settings&) { c.shoulder_yaw_range = 1.6; });
-  with("shoulder yaw +-2.4 rad", [](ModelChoices& c, Settings&) { c.shoulder_yaw_range = 2.4; });
-  with("zero points at mid-range",
-       [](ModelChoices& c, Settings&) { c.natural_zero_points = false; });
-  with("bottle held at its middle", [](ModelChoices& c, Settings&) { c.grip_from_base = 0.135; });
-  with("null-space step x0.5", [](ModelChoices&, Settings& s) { s.null_space_step *= 0.5; });
-  with("null-space step x2", [](ModelChoices&, Settings& s) { s.null_space_step *= 2.0; });
-  with("interval steps x0.5", [](ModelChoices&, Settings& s) {
-    s.position_step *= 0.5;
-    s.attitude_step *= 0.5;
-  });
-  with("interval steps x2", [](ModelChoices&, Settings& s) {
-    s.position_step *= 2.0;
-    s.attitude_step *= 2.0;
-  });
-  with("no slow-down band", [](ModelChoices&, Settings& s) { s.slow_down_band = 0.0; });
   std::printf("%-34s %s\n", "variant", "case 4 peak / case 1 peak");
-  for (const Row& r : rows)
-    std::printf("%-34s %.3f\n", r.name.c_str(), caseFourRatio(a.model, r.choices, r.settings));
+  for (const SensitivityVariant& v : sensitivityVariants(a.settings))
+    std::printf("%-34s %.3f\n", v.name.c_str(), caseFourRatio(a.model, v));
 }
 
 }  // namespace
@@ -272,7 +253,7 @@ int main(int argc, char** argv) {
         std::cerr << "pouring: cannot write '" << a.summary_json << "'\n";
         return 2;
       }
-      out << json(results, reference_peak);
+      out << json(model, results, reference_peak);
     }
     for (const auto& [index, r] : results)
       if (!r.finite || r.failed_steps > 0) return 1;

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -244,9 +245,15 @@ struct CaseResult {
   double max_inclination_error_deg = 0.0;  // phi against its reference
   double max_glass_axis_error_deg = 0.0;   // outside the allowed cone
   double max_interval_violation = 0.0;     // command outside its interval [mm or deg]
-  int joint_limit_violations = 0;
-  double max_joint_accel = 0.0;     // |qddot| after the settle time [rad/s^2, m/s^2]
-  double max_glass_tilt_deg = 0.0;  // how much of the cone was used
+  int joint_limit_violations = 0;          // beyond a limit by 1e-9; q is clamped, so a guard only
+  double min_limit_distance = std::numeric_limits<double>::infinity();  // [rad or m], whole run
+  int closest_limit_coordinate = -1;  // where min_limit_distance was seen ...
+  double closest_limit_time = 0.0;    // ... and when [s]
+  double max_joint_accel = 0.0;       // |qddot| after the settle time [rad/s^2, m/s^2]
+  double max_glass_tilt_deg = 0.0;    // how much of the cone was used
+  Eigen::Vector3d max_box_use = Eigen::Vector3d::Zero();      // max |x_disp_i| / half-size_i
+  Eigen::Vector3d glass_travel_mm = Eigen::Vector3d::Zero();  // extent of the glass orifice's
+  double glass_height_min = 0.0, glass_height_max = 0.0;      // path from pour_time on [m]
   int failed_steps = 0;
   bool finite = true;
 };
@@ -264,6 +271,8 @@ inline CaseResult run(const Model& model, const Intervals& intervals, const Sett
   const Eigen::Vector3d box(intervals.xy_mm * 1e-3, intervals.xy_mm * 1e-3, intervals.z_mm * 1e-3);
   const int steps = static_cast<int>(std::lround(settings.duration / settings.dt));
   Eigen::VectorXd q_prev = s.q(), q_prev2 = s.q();
+  Eigen::Vector3d glass_low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d glass_high = -glass_low;
   for (int k = 0; k < steps; ++k) {
     if (!s.step().ok()) ++r.failed_steps;
     const Eigen::VectorXd& q = s.q();
@@ -273,9 +282,14 @@ inline CaseResult run(const Model& model, const Intervals& intervals, const Sett
     }
     const double t = s.time();
     const bool settled = t > settings.settle_time;
-    for (int i = 0; i < model.nq(); ++i)
+    for (int i = 0; i < model.nq(); ++i) {
       if (q[i] < model.lowerLimits()[i] - 1e-9 || q[i] > model.upperLimits()[i] + 1e-9)
         ++r.joint_limit_violations;
+      const double distance =
+          std::min(q[i] - model.lowerLimits()[i], model.upperLimits()[i] - q[i]);
+      if (distance < r.min_limit_distance)
+        r.min_limit_distance = distance, r.closest_limit_coordinate = i, r.closest_limit_time = t;
+    }
     if (settled && k >= 2) {
       const double acc =
           ((q - 2.0 * q_prev + q_prev2) / (settings.dt * settings.dt)).cwiseAbs().maxCoeff();
@@ -299,9 +313,16 @@ inline CaseResult run(const Model& model, const Intervals& intervals, const Sett
           std::max(r.max_glass_axis_error_deg, std::max(0.0, tilt / kDeg - intervals.cone_deg));
       r.max_glass_tilt_deg = std::max(r.max_glass_tilt_deg, tilt / kDeg);
     }
+    if (t >= settings.pour_time) {
+      glass_low = glass_low.cwiseMin(s.point("glass_orifice"));
+      glass_high = glass_high.cwiseMax(s.point("glass_orifice"));
+    }
     if (const BoxInterval* b = s.box()) {
       const Eigen::Vector3d over = (b->displacement().cwiseAbs() - box).cwiseMax(0.0);
       r.max_interval_violation = std::max(r.max_interval_violation, 1e3 * over.maxCoeff());
+      for (int i = 0; i < 3; ++i)
+        if (box[i] > 0.0)
+          r.max_box_use[i] = std::max(r.max_box_use[i], std::abs(b->displacement()[i]) / box[i]);
     }
     if (const ConeInterval* c = s.cone()) {
       r.max_interval_violation =
@@ -328,7 +349,57 @@ inline CaseResult run(const Model& model, const Intervals& intervals, const Sett
       log->push_back(std::move(smp));
     }
   }
+  if (glass_low.allFinite()) {
+    r.glass_travel_mm = 1e3 * (glass_high - glass_low);
+    r.glass_height_min = glass_low.z();
+    r.glass_height_max = glass_high.z();
+  }
   return r;
+}
+
+/// One row of `pouring --sensitivity`: a model choice or a setting changed from the defaults.
+struct SensitivityVariant {
+  std::string name;
+  ModelChoices choices;
+  Settings settings;
+};
+
+/// The variants of docs/pouring.md's sensitivity table, each one change away from `settings`.
+inline std::vector<SensitivityVariant> sensitivityVariants(const Settings& settings = {}) {
+  std::vector<SensitivityVariant> rows;
+  const ModelChoices base;
+  rows.push_back({"as built (see docs/pouring.md)", base, settings});
+  auto with = [&](const std::string& name, auto change) {
+    SensitivityVariant r{name, base, settings};
+    change(r.choices, r.settings);
+    rows.push_back(r);
+  };
+  with("wrist rotation +-1.6 rad", [](ModelChoices& c, Settings&) { c.wrist_range = 1.6; });
+  with("shoulder yaw +-1.6 rad", [](ModelChoices& c, Settings&) { c.shoulder_yaw_range = 1.6; });
+  with("shoulder yaw +-2.4 rad", [](ModelChoices& c, Settings&) { c.shoulder_yaw_range = 2.4; });
+  with("zero points at mid-range",
+       [](ModelChoices& c, Settings&) { c.natural_zero_points = false; });
+  with("bottle held at its middle", [](ModelChoices& c, Settings&) { c.grip_from_base = 0.135; });
+  with("null-space step x0.5", [](ModelChoices&, Settings& s) { s.null_space_step *= 0.5; });
+  with("null-space step x2", [](ModelChoices&, Settings& s) { s.null_space_step *= 2.0; });
+  with("interval steps x0.5", [](ModelChoices&, Settings& s) {
+    s.position_step *= 0.5;
+    s.attitude_step *= 0.5;
+  });
+  with("interval steps x2", [](ModelChoices&, Settings& s) {
+    s.position_step *= 2.0;
+    s.attitude_step *= 2.0;
+  });
+  with("no slow-down band", [](ModelChoices&, Settings& s) { s.slow_down_band = 0.0; });
+  return rows;
+}
+
+/// Case 4's peak cost over case 1's on `urdf_path` with `variant` applied.
+inline double caseFourRatio(const std::string& urdf_path, const SensitivityVariant& variant) {
+  const Model model = makeModel(urdf_path, variant.choices);
+  const auto cases = paperCases();
+  return run(model, cases[3], variant.settings).peak_cost /
+         run(model, cases[0], variant.settings).peak_cost;
 }
 
 }  // namespace wbik::pouring

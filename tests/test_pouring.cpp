@@ -1,10 +1,15 @@
-// Integration test: the pouring scenario of Section V, run in-process, checked against the
-// paper's claims rather than "it ran".
+// Integration test: the pouring scenario of Section V, run in-process. PouringFigures.* asserts
+// every figure that README.md and docs/pouring.md state about it, each from the one table in
+// support/pouring_figures.hpp (read its rule before changing a number).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <iterator>
+#include <vector>
 
 #include "pouring_scenario.hpp"
+#include "support/pouring_figures.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -27,43 +32,201 @@ const std::array<CaseResult, 4>& results() {
   return r;
 }
 
-TEST(Pouring, EveryCaseTracksItsTasksInsideTheIntervals) {
+// ---- PouringFigures: every figure of README.md and docs/pouring.md, from
+// support/pouring_figures.hpp
+
+namespace figures = wbik_test::pouring_figures;
+
+/// At most the printed figure + 10 %, or half a unit of its last printed digit when larger.
+double upperBound(double figure) {
+  return std::max(figure * figures::kUpperMargin, figures::kPrintedErrorFloor);
+}
+
+TEST(PouringFigures, EveryCaseRunsCleanly) {
+  for (std::size_t i = 0; i < 4; ++i) {
+    SCOPED_TRACE("case " + std::to_string(i + 1));
+    EXPECT_TRUE(results()[i].finite);
+    EXPECT_EQ(results()[i].failed_steps, 0);
+    EXPECT_EQ(results()[i].max_interval_violation, 0.0);
+  }
+}
+
+TEST(PouringFigures, PeakCostsAndRatiosAsPrinted) {
+  const auto& r = results();
+  for (std::size_t i = 0; i < 4; ++i) {
+    SCOPED_TRACE("case " + std::to_string(i + 1));
+    std::printf("case %zu: peak cost %.6f at t = %.3f s, ratio to case 1 %.6f\n", i + 1,
+                r[i].peak_cost, r[i].peak_cost_time, r[i].peak_cost / r[0].peak_cost);
+    EXPECT_NEAR(r[i].peak_cost, figures::kCases[i].peak_cost, figures::kPeakCostBand);
+    EXPECT_NEAR(r[i].peak_cost / r[0].peak_cost, figures::kCases[i].ratio_to_case1,
+                figures::kRatioBand);
+  }
+  // README.md and docs/pouring.md: case 4 at 55 % (55.0 %) of case 1.
+  EXPECT_NEAR(100.0 * r[3].peak_cost / r[0].peak_cost, figures::kReadmeRatioPercent,
+              figures::kReadmeRatioBand);
+}
+
+TEST(PouringFigures, PeakCostFallsFromCaseToCase) {
+  const auto& r = results();
+  for (std::size_t i = 1; i < 4; ++i)
+    EXPECT_LT(r[i].peak_cost, r[i - 1].peak_cost) << "case " << i + 1;
+}
+
+TEST(PouringFigures, EveryTaskIsTrackedInsideItsInterval) {
   for (std::size_t i = 0; i < 4; ++i) {
     SCOPED_TRACE("case " + std::to_string(i + 1));
     const CaseResult& r = results()[i];
-    EXPECT_TRUE(r.finite);
-    EXPECT_EQ(r.failed_steps, 0);
-    EXPECT_LE(r.max_relpos_error_mm, 1.0);
-    EXPECT_LE(r.max_inclination_error_deg, 0.5);
-    EXPECT_LE(r.max_glass_axis_error_deg, 0.5);
-    EXPECT_LE(r.max_interval_violation, 1e-9);
-    EXPECT_EQ(r.joint_limit_violations, 0);
+    const figures::CaseFigures& f = figures::kCases[i];
+    EXPECT_LE(r.max_relpos_error_mm, upperBound(f.relpos_error_mm));
+    EXPECT_LE(r.max_inclination_error_deg, upperBound(f.inclination_error_deg));
+    EXPECT_LE(r.max_glass_axis_error_deg, upperBound(f.glass_axis_error_deg));
+    // docs/pouring.md: "every case within 0.003 mm and 0.08 deg".
+    EXPECT_LE(r.max_relpos_error_mm, figures::kDocsTrackingMm);
+    EXPECT_LE(r.max_inclination_error_deg, figures::kDocsTrackingDeg);
+    EXPECT_LE(r.max_glass_axis_error_deg, figures::kDocsTrackingDeg);
   }
 }
 
-TEST(Pouring, IntervalsLowerThePeakJointLimitCost) {
-  const auto& r = results();
-  for (std::size_t i = 0; i < 4; ++i)
-    std::printf("case %zu: peak cost %.4f at t = %.2f s, ratio to case 1 %.3f\n", i + 1,
-                r[i].peak_cost, r[i].peak_cost_time, r[i].peak_cost / r[0].peak_cost);
-  EXPECT_GT(r[0].peak_cost, 0.0);
-  for (std::size_t i = 1; i < 4; ++i)
-    EXPECT_LT(r[i].peak_cost, r[i - 1].peak_cost);
-  // The paper reports "less than 70 %"; this model's figure is printed above.
-  EXPECT_LE(r[3].peak_cost, 0.8 * r[0].peak_cost);
+TEST(PouringFigures, NoJointOnALimit) {
+  for (std::size_t i = 0; i < 4; ++i) {
+    const CaseResult& r = results()[i];
+    ASSERT_GE(r.closest_limit_coordinate, 0);
+    EXPECT_GE(r.min_limit_distance, figures::kCases[i].min_limit_distance * figures::kLowerMargin)
+        << "case " << i + 1 << ": "
+        << model().dofNames()[static_cast<std::size_t>(r.closest_limit_coordinate)]
+        << " at t = " << r.closest_limit_time << " s";
+  }
 }
 
-TEST(Pouring, MotionIsSmooth) {
+TEST(PouringFigures, JointAccelerationsStayBelowTheStatedBounds) {
   for (std::size_t i = 0; i < 4; ++i) {
     SCOPED_TRACE("case " + std::to_string(i + 1));
-    EXPECT_LE(results()[i].max_joint_accel, 20.0);
+    EXPECT_LE(results()[i].max_joint_accel, upperBound(figures::kCases[i].max_joint_accel));
+    EXPECT_LT(results()[i].max_joint_accel, figures::kReadmeMaxJointAccel);
   }
 }
 
-TEST(Pouring, CaseFourUsesTheGlassCone) {
-  // Fig. 10: the receiving hand tilts the glass; more than half the cone is used.
-  EXPECT_GT(results()[3].max_glass_tilt_deg, 0.5 * paperCases()[3].cone_deg);
-  EXPECT_LT(results()[0].max_glass_tilt_deg, 0.5);
+TEST(PouringFigures, TheConeAndTheBoxAreUsedAsStated) {
+  for (std::size_t i = 0; i < 4; ++i)
+    EXPECT_NEAR(results()[i].max_glass_tilt_deg, figures::kCases[i].max_glass_tilt_deg,
+                figures::kTiltBand)
+        << "case " << i + 1;
+  const CaseResult& three = results()[2];
+  const CaseResult& four = results()[3];
+  EXPECT_GE(three.max_box_use.head<2>().minCoeff(), figures::kBoxFullyUsed);
+  EXPECT_GE(four.max_box_use.minCoeff(), figures::kBoxFullyUsed);
+  EXPECT_EQ(results()[1].max_box_use, Eigen::Vector3d::Zero());
+}
+
+void expectGlassPath(const CaseResult& r, const figures::GlassPath& expected) {
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(r.glass_travel_mm[k], expected.travel_mm[k], figures::kTravelBandMm)
+        << "axis " << k;
+  EXPECT_NEAR(r.glass_height_min, expected.height_min, figures::kHeightBand);
+  EXPECT_NEAR(r.glass_height_max, expected.height_max, figures::kHeightBand);
+}
+
+TEST(PouringFigures, GlassPathOfFigure8) {
+  {
+    SCOPED_TRACE("case 1");
+    expectGlassPath(results()[0], figures::kCase1Glass);
+  }
+  {
+    SCOPED_TRACE("case 4");
+    expectGlassPath(results()[3], figures::kCase4Glass);
+  }
+}
+
+/// The logged samples of a case, as `pouring --csv` writes them.
+std::vector<Sample> logOf(std::size_t index) {
+  std::vector<Sample> log;
+  run(model(), paperCases()[index], Settings(), &log);
+  return log;
+}
+
+/// The five phases of Figs. 8 and 10 on the logged phi reference, as scripts/plot_pouring.py finds
+/// them: pouring starts, 90 deg up, the end of the dwell, 90 deg back, the end.
+std::array<std::size_t, 5> phases(const std::vector<Sample>& log) {
+  std::size_t rising = 0;
+  while (log[rising].phi_ref <= 0.0)
+    ++rising;
+  std::size_t up = rising;
+  while (log[up].phi_ref < 90.0 * kDeg)
+    ++up;
+  std::size_t dwell_end = up;
+  while (!(log[dwell_end + 1].phi_ref < log[dwell_end].phi_ref))
+    ++dwell_end;
+  std::size_t down = dwell_end;
+  while (log[down].phi_ref > 90.0 * kDeg)
+    ++down;
+  return {rising - 1, up, dwell_end, down, log.size() - 1};
+}
+
+TEST(PouringFigures, GlassTiltAndHeightAtThePhasesOfFigure10) {
+  const std::vector<Sample> one = logOf(0), four = logOf(3);
+  ASSERT_EQ(one.size(), four.size());
+  const auto at = phases(one);
+  for (std::size_t p = 0; p < 5; ++p) {
+    const std::size_t i = at[p];
+    SCOPED_TRACE("phase at t = " + std::to_string(four[i].t));
+    EXPECT_NEAR(angleBetween(four[i].glass_axis, Eigen::Vector3d::UnitZ()) / kDeg,
+                figures::kCase4PhaseTiltDeg[p], figures::kPhaseTiltBand);
+    std::printf("phase %zu, t = %.3f s: case 4 glass tilt %.3f deg, %.3f mm below case 1\n", p,
+                four[i].t, angleBetween(four[i].glass_axis, Eigen::Vector3d::UnitZ()) / kDeg,
+                1e3 * (one[i].glass.z() - four[i].glass.z()));
+    EXPECT_NEAR(1e3 * (one[i].glass.z() - four[i].glass.z()), figures::kCase4PhaseLowerMm[p],
+                figures::kPhaseLowerBandMm);
+  }
+}
+
+TEST(PouringFigures, PhiReferenceEvents) {
+  const std::vector<Sample> log = logOf(0);
+  auto first = [&](std::size_t from, auto holds) {
+    for (std::size_t i = from; i < log.size(); ++i)
+      if (holds(log[i])) return i;
+    ADD_FAILURE() << "event not found";
+    return log.size() - 1;
+  };
+  const std::size_t leaves = first(0, [](const Sample& s) { return s.phi_ref > 0.0; });
+  const std::size_t up = first(leaves, [](const Sample& s) { return s.phi_ref >= 90.0 * kDeg; });
+  const std::size_t top =
+      first(up, [](const Sample& s) { return s.phi_ref >= (180.0 - 0.1) * kDeg; });
+  std::size_t back = top;  // the last sample of the dwell
+  while (back + 1 < log.size() && !(log[back + 1].phi_ref < log[back].phi_ref))
+    ++back;
+  const std::size_t down = first(back, [](const Sample& s) { return s.phi_ref <= 90.0 * kDeg; });
+  const std::size_t rest = first(down, [](const Sample& s) { return s.phi_ref <= 0.1 * kDeg; });
+  const std::size_t events[6] = {leaves, up, top, back, down, rest};
+  for (int e = 0; e < 6; ++e)
+    EXPECT_NEAR(log[events[e]].t, figures::kPhiEventTimes[e], figures::kPhiEventBand)
+        << "event " << e;
+  double fastest = 0.0;
+  for (std::size_t i = 1; i < log.size(); ++i)
+    fastest = std::max(
+        fastest, std::abs(log[i].phi_ref - log[i - 1].phi_ref) / (log[i].t - log[i - 1].t) / kDeg);
+  EXPECT_NEAR(fastest, figures::kPhiMaxRateDegS, figures::kPhiRateBand);
+}
+
+TEST(PouringFigures, SensitivityRatios) {
+  const auto variants = sensitivityVariants();
+  ASSERT_EQ(variants.size(), std::size(figures::kSensitivityRatios));
+  for (std::size_t i = 0; i < variants.size(); ++i)
+    EXPECT_NEAR(caseFourRatio(wbik_test::modelPath("asimo21.urdf"), variants[i]),
+                figures::kSensitivityRatios[i], figures::kRatioBand)
+        << variants[i].name;
+}
+
+TEST(PouringFigures, AWiderConeAsInYourOwnIntervals) {
+  const CaseResult r = run(model(), Intervals{30.0, 20.0, 40.0}, Settings());
+  EXPECT_NEAR(r.peak_cost, figures::kWideConePeak, figures::kPeakCostBand);
+  EXPECT_NEAR(r.peak_cost / results()[0].peak_cost, figures::kWideConeRatio, figures::kRatioBand);
+  EXPECT_NEAR(r.max_joint_accel, figures::kWideConeAccel, figures::kWideConeAccelBand);
+  EXPECT_NEAR(r.max_glass_tilt_deg, figures::kWideConeTilt, figures::kTiltBand);
+}
+
+TEST(Pouring, CaseOneLeavesTheGlassUpright) {
+  // Fig. 10: without a cone the receiving hand keeps the glass upright.
+  EXPECT_LT(results()[0].max_glass_tilt_deg, 0.05);
 }
 
 TEST(Pouring, ZeroSizeIntervalsReproduceTheNoIntervalRunBitForBit) {
