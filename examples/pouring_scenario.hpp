@@ -176,6 +176,7 @@ class Scenario {
   Attitude1DTask& inclination() { return inclination_; }
   Attitude2DTask& glassAxis() { return glass_; }
   const BoxInterval* box() const { return box_; }
+  BoxInterval* box() { return box_; }
   const ConeInterval* cone() const { return cone_; }
   Solver& solver() { return solver_; }
   TaskSet& tasks() { return tasks_; }

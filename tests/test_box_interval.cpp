@@ -316,6 +316,27 @@ TEST(BoxInterval, SlowDownBandStopsTheStepSmoothlyAtTheBoundary) {
   EXPECT_NEAR(box.displacement()[0], before - alpha, 1e-15);
 }
 
+TEST(BoxInterval, SlowDownBandOfAnAsymmetricBoxUsesTheExtentOfEachSide) {
+  // Axis 0 falls toward a lower limit 4x as far as its upper one, axis 1 rises toward an upper
+  // limit 4x as far as its lower one: each band is a fraction of the side the step goes to.
+  VectorCommandTask task(2);
+  const Eigen::Vector2d lower(-1.0, -0.25), upper(0.25, 1.0);
+  const double band = 0.2, alpha = 0.05;
+  wbik::BoxInterval box(lower, upper, alpha);
+  box.setSlowDownBand(band);
+  box.bind(task);
+  for (int k = 0; k < 400; ++k) {
+    const Eigen::Vector2d before = box.displacement();
+    step(task, box, Eigen::Vector2d(1.0, -1.0));  // eq. 10: the step is -alpha * gradient
+    const Eigen::Vector2d taken = box.displacement() - before;
+    ASSERT_NEAR(taken[0], -alpha * std::min(1.0, (before[0] - lower[0]) / (band * -lower[0])),
+                1e-15);
+    ASSERT_NEAR(taken[1], alpha * std::min(1.0, (upper[1] - before[1]) / (band * upper[1])), 1e-15);
+  }
+  EXPECT_LT(box.displacement()[0], lower[0] + 1e-6);
+  EXPECT_GT(box.displacement()[1], upper[1] - 1e-6);
+}
+
 TEST(BoxInterval, QuadraticCostDecreasesAlongClippedSteps) {
   // H(x) = 1/2 (x - c)^T Q (x - c) of the command x; with alpha * lambda_max(Q) < 2 each clipped
   // step must lower H, and the iteration ends at the box-constrained minimum (KKT conditions).

@@ -224,6 +224,26 @@ TEST(PouringFigures, AWiderConeAsInYourOwnIntervals) {
   EXPECT_NEAR(r.max_glass_tilt_deg, figures::kWideConeTilt, figures::kTiltBand);
 }
 
+TEST(Pouring, AnAsymmetricBoxIsUsedDownToItsLowerEdgeAndNotBeyondItsUpperOne) {
+  // Case 4 with the vertical interval made one-sided: 40 mm down, 5 mm up. Its run uses the lower
+  // edge (docs/pouring.md), so a lower bound taken from the upper one would show here.
+  Scenario s(model(), paperCases()[3], Settings());
+  ASSERT_NE(s.box(), nullptr);
+  s.box()->setLimits(Eigen::Vector3d(-0.02, -0.02, -0.04), Eigen::Vector3d(0.02, 0.02, 0.005));
+  double lowest = 0.0, highest = 0.0, peak = 0.0;
+  const int steps = static_cast<int>(std::lround(Settings().duration / Settings().dt));
+  for (int k = 0; k < steps; ++k) {
+    ASSERT_TRUE(s.step().ok());
+    lowest = std::min(lowest, s.box()->displacement()[2]);
+    highest = std::max(highest, s.box()->displacement()[2]);
+    if (s.time() > Settings().settle_time) peak = std::max(peak, s.cost());
+  }
+  EXPECT_LE(lowest, -0.04 * figures::kBoxFullyUsed);
+  EXPECT_GE(lowest, -0.04);
+  EXPECT_LE(highest, 0.005);
+  EXPECT_LT(peak, results()[2].peak_cost);  // the vertical interval still lowers the cost
+}
+
 TEST(Pouring, CaseOneLeavesTheGlassUpright) {
   // Fig. 10: without a cone the receiving hand keeps the glass upright.
   EXPECT_LT(results()[0].max_glass_tilt_deg, 0.05);
