@@ -239,7 +239,14 @@ TEST(Solver, RejectsBadInputWithoutChangingTheState) {
   bad[2] = std::numeric_limits<double>::quiet_NaN();
   Eigen::VectorXd copy = bad;
   EXPECT_EQ(solver.step(data, bad, 0.01).code, wbik::StepCode::InvalidConfiguration);
-  EXPECT_TRUE(copy.isApprox(bad) || std::isnan(bad[2]));
+  // Bit for bit, entry by entry: the NaN stays where it was and nothing else moves.
+  for (Eigen::Index i = 0; i < bad.size(); ++i) {
+    if (i == 2) {
+      EXPECT_TRUE(std::isnan(bad[i]));
+    } else {
+      EXPECT_EQ(bad[i], copy[i]) << "entry " << i;
+    }
+  }
   Eigen::VectorXd short_q(3);
   EXPECT_EQ(solver.step(data, short_q, 0.01).code, wbik::StepCode::InvalidConfiguration);
   EXPECT_EQ(solver.step(data, q, 0.0).code, wbik::StepCode::InvalidTimeStep);
