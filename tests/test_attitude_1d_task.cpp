@@ -467,17 +467,33 @@ Eigen::VectorXd uprightWristArmPosture() {
   return Eigen::Vector4d(0.3, -0.4, 0.0, 0.4);
 }
 
+/// docs/attitude-tasks.md, "Measured", one row: per dt of 1, 2 and 5 ms the largest |phi - phi_ref|
+/// [deg] and |qddot| [rad/s^2], and the fastest turn of the tilt axis [deg/s]. The tests hold
+/// each at most 10 % above the figure printed there; a change that moves one updates both.
+struct TrackingFigures {
+  double max_error_deg[3];
+  double max_acceleration[3];
+  double max_tilt_axis_rate_deg;
+};
+
+void expectTrackingFigures(const TrackingResult& r, int dt_index, const TrackingFigures& f) {
+  EXPECT_TRUE(r.finite);
+  EXPECT_EQ(r.max_pole_weight_seen, 1.0);
+  EXPECT_LE(r.max_error / kDeg, 1.1 * f.max_error_deg[dt_index]);
+  EXPECT_LE(r.max_acceleration, 1.1 * f.max_acceleration[dt_index]);
+  EXPECT_LE(r.max_tilt_axis_rate / kDeg, 1.1 * f.max_tilt_axis_rate_deg);
+}
+
 TEST(Attitude1DTask, TracksZeroToOneEightyAndBackSmoothlyOnAWristArm) {
   const wbik::Model model = wristArm();
-  for (double dt : {0.001, 0.002, 0.005}) {
+  const TrackingFigures documented{{0.024, 0.047, 0.118}, {8.4, 7.4, 5.9}, 68.0};
+  const double steps[3] = {0.001, 0.002, 0.005};
+  for (int i = 0; i < 3; ++i) {
+    const double dt = steps[i];
     const TrackingResult r = trackPouring(model, "bottle", uprightWristArmPosture(), {}, dt, 3.0);
     SCOPED_TRACE(dt);
-    EXPECT_TRUE(r.finite);
-    EXPECT_EQ(r.max_pole_weight_seen, 1.0);
-    EXPECT_LT(r.max_error, 0.5 * kDeg);
-    EXPECT_LT(r.max_acceleration, 20.0);
-    EXPECT_LT(r.max_tilt_axis_rate, 2.0 * kPi) << "one turn per second";
     print("wrist arm", dt, r);
+    expectTrackingFigures(r, i, documented);
   }
 }
 
@@ -495,15 +511,14 @@ TEST(Attitude1DTask, TracksZeroToOneEightyAndBackSmoothlyOnTheAsimoLeftArm) {
   for (const char* dof :
        {"l_shoulder_pitch", "l_shoulder_roll", "l_shoulder_yaw", "l_elbow", "l_wrist"})
     arm.push_back(model.dofIndex(dof));
-  for (double dt : {0.001, 0.002, 0.005}) {
+  const TrackingFigures documented{{0.024, 0.047, 0.118}, {4.5, 3.8, 3.0}, 220.0};
+  const double steps[3] = {0.001, 0.002, 0.005};
+  for (int i = 0; i < 3; ++i) {
+    const double dt = steps[i];
     const TrackingResult r = trackPouring(model, "bottle_tip", q, arm, dt, 3.0);
     SCOPED_TRACE(dt);
-    EXPECT_TRUE(r.finite);
-    EXPECT_EQ(r.max_pole_weight_seen, 1.0);
-    EXPECT_LT(r.max_error, 0.5 * kDeg);
-    EXPECT_LT(r.max_acceleration, 20.0);
-    EXPECT_LT(r.max_tilt_axis_rate, 2.0 * kPi) << "one turn per second";
     print("ASIMO left arm", dt, r);
+    expectTrackingFigures(r, i, documented);
   }
 }
 
@@ -666,6 +681,8 @@ TEST(AttitudeTasks, UpdateErrorAndSoftnessDoNotAllocate) {
   for (int i = 0; i < 20; ++i)
     configurations.push_back(wbik_test::randomConfiguration(model, rng));
   long allocations = 0;
+  ASSERT_EQ(wbik_test::missedControlAllocations(), 0)
+      << "the counter must count, or a zero proves nothing";
   for (const Eigen::VectorXd& q : configurations) {
     wbik::forwardKinematics(model, data, q);
     // Aligned with, opposite to and oblique to the glass axis of the upright posture.

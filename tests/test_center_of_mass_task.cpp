@@ -33,7 +33,7 @@ TEST(CenterOfMassTask, JacobianMatchesFiniteDifferencesOnSmallTree) {
 }
 
 TEST(CenterOfMassTask, JacobianMatchesFiniteDifferencesOnAsimo) {
-  if (!wbik_test::haveAsimo()) GTEST_SKIP() << "models/asimo21.urdf not present";
+  ASSERT_TRUE(wbik_test::haveAsimo()) << "models/asimo21.urdf is part of the repository";
   const wbik::Model& model = wbik_test::asimo();
   for (Axes axes : axisVariants()) {
     CenterOfMassTask task(model, axes);
@@ -73,7 +73,7 @@ TEST(CenterOfMassTask, MatchesTheSumOverLinks) {
 }
 
 TEST(CenterOfMassTask, MatchesTheSumOverLinksOnAsimo) {
-  if (!wbik_test::haveAsimo()) GTEST_SKIP() << "models/asimo21.urdf not present";
+  ASSERT_TRUE(wbik_test::haveAsimo()) << "models/asimo21.urdf is part of the repository";
   expectTextbookSums(wbik_test::asimo());
 }
 
@@ -126,7 +126,7 @@ TEST(CenterOfMassTask, PseudoInverseLoopReachesReachableTargets) {
 }
 
 TEST(CenterOfMassTask, PseudoInverseLoopReachesReachableTargetsOnAsimo) {
-  if (!wbik_test::haveAsimo()) GTEST_SKIP() << "models/asimo21.urdf not present";
+  ASSERT_TRUE(wbik_test::haveAsimo()) << "models/asimo21.urdf is part of the repository";
   expectConvergence(wbik_test::asimo());
 }
 

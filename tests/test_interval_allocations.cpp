@@ -1,5 +1,6 @@
 // The per-step calls of every displacement interval are real-time safe: apply(), reset() and the
-// run-time setters make no heap allocation once the interval is bound, also when clipping.
+// run-time setters make no heap allocation once the interval is bound, also when clipping. Each
+// run first shows that the counter counts (-1 when it does not).
 
 #include <gtest/gtest.h>
 
@@ -40,6 +41,8 @@ template <class Task, class Interval, class Resize, class MoveReference>
 long allocationsOfARun(Task& task, Interval& interval,
                        const std::vector<Eigen::VectorXd>& gradients, Resize resize,
                        MoveReference move_reference) {
+  // The positive control: the counter counts in this binary, or a zero would prove nothing.
+  if (wbik_test::missedControlAllocations() != 0) return -1;
   wbik_test::AllocationScope scope;
   for (std::size_t k = 0; k < gradients.size(); ++k) {
     if (k == gradients.size() / 2) resize();

@@ -33,7 +33,7 @@ TEST(JointTask, ValueIsTheCoordinatesAndJacobianMatchesFiniteDifferences) {
 }
 
 TEST(JointTask, ValueIsTheCoordinatesAndJacobianMatchesFiniteDifferencesOnAsimo) {
-  if (!wbik_test::haveAsimo()) GTEST_SKIP() << "models/asimo21.urdf not present";
+  ASSERT_TRUE(wbik_test::haveAsimo()) << "models/asimo21.urdf is part of the repository";
   const wbik::Model& model = wbik_test::asimo();
   expectValueAndJacobian(model, {"head_tilt", "l_elbow", "ub_z", "heel_rz", "r_wrist"});
   expectValueAndJacobian(model, model.dofNames());

@@ -135,6 +135,8 @@ void expectNoAllocation(const wbik::Model& model, unsigned seed) {
   Eigen::VectorXd padded = Eigen::VectorXd::Zero(nv + 4);  // q as a segment of a longer vector
   const Eigen::Vector3d offset(0.05, -0.02, 0.1);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  ASSERT_EQ(wbik_test::missedControlAllocations(), 0)
+      << "the counter must count, or a zero proves nothing";
 
   NoHeapScope scope;
   for (const Eigen::VectorXd& q : qs) {

@@ -83,7 +83,7 @@ TEST(OrientationTask, JacobianMatchesFiniteDifferencesOnSmallTree) {
 }
 
 TEST(OrientationTask, JacobianMatchesFiniteDifferencesOnAsimo) {
-  if (!wbik_test::haveAsimo()) GTEST_SKIP() << "models/asimo21.urdf not present";
+  ASSERT_TRUE(wbik_test::haveAsimo()) << "models/asimo21.urdf is part of the repository";
   const wbik::Model& model = wbik_test::asimo();
   for (const Variant& v : asimoVariants()) {
     OrientationTask task(model, v.frame, v.expressed_in);
@@ -166,7 +166,7 @@ TEST(OrientationTask, PseudoInverseLoopReachesReachableTargets) {
 }
 
 TEST(OrientationTask, PseudoInverseLoopReachesReachableTargetsOnAsimo) {
-  if (!wbik_test::haveAsimo()) GTEST_SKIP() << "models/asimo21.urdf not present";
+  ASSERT_TRUE(wbik_test::haveAsimo()) << "models/asimo21.urdf is part of the repository";
   expectConvergence(wbik_test::asimo(), asimoVariants());
 }
 

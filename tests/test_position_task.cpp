@@ -70,7 +70,7 @@ TEST(PositionTask, JacobianMatchesFiniteDifferencesOnSmallTree) {
 }
 
 TEST(PositionTask, JacobianMatchesFiniteDifferencesOnAsimo) {
-  if (!wbik_test::haveAsimo()) GTEST_SKIP() << "models/asimo21.urdf not present";
+  ASSERT_TRUE(wbik_test::haveAsimo()) << "models/asimo21.urdf is part of the repository";
   expectJacobianMatches(wbik_test::asimo(), asimoVariants());
 }
 
@@ -141,7 +141,7 @@ TEST(PositionTask, PseudoInverseLoopReachesReachableTargets) {
 }
 
 TEST(PositionTask, PseudoInverseLoopReachesReachableTargetsOnAsimo) {
-  if (!wbik_test::haveAsimo()) GTEST_SKIP() << "models/asimo21.urdf not present";
+  ASSERT_TRUE(wbik_test::haveAsimo()) << "models/asimo21.urdf is part of the repository";
   expectConvergence(wbik_test::asimo(), asimoVariants());
 }
 

@@ -66,7 +66,7 @@ TEST(RelativePositionTask, JacobianMatchesFiniteDifferencesOnSmallTree) {
 }
 
 TEST(RelativePositionTask, JacobianMatchesFiniteDifferencesOnAsimo) {
-  if (!wbik_test::haveAsimo()) GTEST_SKIP() << "models/asimo21.urdf not present";
+  ASSERT_TRUE(wbik_test::haveAsimo()) << "models/asimo21.urdf is part of the repository";
   expectJacobianMatches(wbik_test::asimo(), asimoVariants());
 }
 
@@ -153,7 +153,7 @@ TEST(RelativePositionTask, PseudoInverseLoopReachesReachableTargets) {
 }
 
 TEST(RelativePositionTask, PseudoInverseLoopReachesReachableTargetsOnAsimo) {
-  if (!wbik_test::haveAsimo()) GTEST_SKIP() << "models/asimo21.urdf not present";
+  ASSERT_TRUE(wbik_test::haveAsimo()) << "models/asimo21.urdf is part of the repository";
   expectConvergence(wbik_test::asimo(), asimoVariants());
 }
 

@@ -44,6 +44,8 @@ TEST(SolverAllocation, StepAndSolveDoNotAllocate) {
   b.setReference(Eigen::Vector3d(0.6, 0.1, 0.0));
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-0.5, 0.5);
+  ASSERT_EQ(wbik_test::missedControlAllocations(), 0)
+      << "the counter must count, or a zero proves nothing";
   wbik_test::AllocationScope scope;
   for (int k = 0; k < 500; ++k) {
     a.setReference(Eigen::Vector3d(0.8 + 0.1 * u(rng), 0.3, 0.2));

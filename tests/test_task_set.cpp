@@ -219,6 +219,8 @@ void expectNoAllocation(const wbik::Model& model, const std::vector<std::string>
   Eigen::VectorXd e(set.maxDim());
   Eigen::MatrixXd J_task(set.maxDim(), model.nv());
   Eigen::VectorXd e_task(set.maxDim());
+  ASSERT_EQ(wbik_test::missedControlAllocations(), 0)
+      << "the counter must count, or a zero proves nothing";
   wbik_test::AllocationScope scope;
   wbik::forwardKinematics(model, data, q);
   set.resetCommands();
@@ -246,7 +248,7 @@ TEST(TaskSet, UpdateAndErrorDoNotAllocate) {
 }
 
 TEST(TaskSet, UpdateAndErrorDoNotAllocateOnAsimo) {
-  if (!wbik_test::haveAsimo()) GTEST_SKIP() << "models/asimo21.urdf not present";
+  ASSERT_TRUE(wbik_test::haveAsimo()) << "models/asimo21.urdf is part of the repository";
   expectNoAllocation(wbik_test::asimo(), {"bottle_tip", "glass_orifice", "upper_body"});
 }
 
@@ -343,7 +345,7 @@ TaskFactory factory(Args... args) {
 class FramesReadOnAsimo : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!wbik_test::haveAsimo()) GTEST_SKIP() << "models/asimo21.urdf not present";
+    ASSERT_TRUE(wbik_test::haveAsimo()) << "models/asimo21.urdf is part of the repository";
   }
   const wbik::Model& model() const { return wbik_test::asimo(); }
   int frame(const char* name) const { return model().frameIndex(name); }

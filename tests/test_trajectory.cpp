@@ -286,6 +286,8 @@ TEST(LowPassTrajectory, InvalidStepsLeaveTheStateUnchanged) {
 TEST(LowPassTrajectory, StepDoesNotAllocate) {
   wbik::LowPassTrajectory<3> trajectory(0.2, 1.0);
   double sum = 0.0;
+  ASSERT_EQ(wbik_test::missedControlAllocations(), 0)
+      << "the counter must count, or a zero proves nothing";
   wbik_test::AllocationScope scope;
   for (int i = 0; i < 5000; ++i) {
     sum += trajectory.step(i < 2500 ? kPi : 0.0, 1e-3);

@@ -155,7 +155,7 @@ std::vector<std::string> sharedUrdfs() {
 
 TEST(UrdfKdl, Asimo21AgreesWithKdl) {
   const std::string path = wbik_test::modelPath("asimo21.urdf");
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " does not exist yet";
+  ASSERT_TRUE(std::filesystem::exists(path)) << path << " is part of the repository";
   const wbik::Model model = wbik::loadUrdfFile(path);
   ASSERT_EQ(model.nq(), 21);
   ASSERT_FALSE(hasMimicJoints(model));

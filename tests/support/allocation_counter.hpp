@@ -4,10 +4,12 @@
 // own allocations (which call malloc directly) are seen. Under AddressSanitizer, which owns
 // malloc, only operator new is counted.
 
+#include <Eigen/Core>
 #include <atomic>
 #include <cerrno>
 #include <cstdlib>
 #include <new>
+#include <vector>
 
 namespace wbik_test {
 
@@ -35,6 +37,29 @@ class AllocationScope {
  private:
   long start_;
 };
+
+inline std::vector<double>* volatile control_vector = nullptr;
+inline double* volatile control_data = nullptr;
+
+/// The positive control of a zero: allocations the counter must see in this binary, one through
+/// operator new and (where malloc is counted) one of Eigen's own. Returns how many it missed, so
+/// a test asserts `EXPECT_EQ(wbik_test::missedControlAllocations(), 0)` before any zero.
+inline int missedControlAllocations() {
+  int missed = 0;
+  {
+    AllocationScope scope;
+    control_vector = new std::vector<double>(64, 1.0);
+    delete control_vector;
+    if (scope.count() < 1) ++missed;
+  }
+  if (countsMalloc()) {
+    AllocationScope scope;
+    Eigen::VectorXd v = Eigen::VectorXd::Ones(64);  // Eigen calls malloc itself
+    control_data = v.data();
+    if (scope.count() < 1) ++missed;
+  }
+  return missed;
+}
 
 }  // namespace wbik_test
 

@@ -106,6 +106,7 @@ inline const wbik::Model& smallTree() {
   return model;
 }
 
+/// The committed model: a test that needs it fails (never skips) when it is missing.
 inline bool haveAsimo() {
   return std::filesystem::exists(modelPath("asimo21.urdf"));
 }
