@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(wbik VERSION 0.2.0 DESCRIPTION "Whole-body inverse kinematics with task intervals"
+project(wbik VERSION 0.3.0 DESCRIPTION "Whole-body inverse kinematics with task intervals"
         LANGUAGES CXX)
 
 option(WBIK_BUILD_TESTS "Build the unit tests" ${PROJECT_IS_TOP_LEVEL})
