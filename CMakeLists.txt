@@ -9,6 +9,9 @@ option(WBIK_BUILD_BENCHMARKS "Build bench/wbik_bench when Google Benchmark is fo
 option(WBIK_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 option(WBIK_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 option(WBIK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The Python module needs pybind11 and the interpreter's headers; on by default when both are found.
+set(WBIK_BUILD_PYTHON "AUTO" CACHE STRING "Build the wbik Python module (ON, OFF or AUTO)")
+set_property(CACHE WBIK_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -58,6 +61,33 @@ set_target_properties(wbik PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PRO
 
 set(WBIK_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
 
+# Python: the system interpreter unless the user names another one. A `python3` earlier on PATH
+# (pyenv, a virtualenv) would not see the distribution's numpy, pytest and dask.
+set(WBIK_PYTHON_ENABLED OFF)
+if(WBIK_BUILD_PYTHON)  # AUTO or a true value
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter of the bindings")
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(WBIK_PYTHON_ENABLED ON)
+  elseif(NOT WBIK_BUILD_PYTHON STREQUAL "AUTO")
+    message(FATAL_ERROR "WBIK_BUILD_PYTHON=ON needs the Python 3 headers and pybind11 "
+                        "(Debian: python3-dev pybind11-dev)")
+  else()
+    message(STATUS "wbik: Python module not built (needs python3-dev and pybind11-dev)")
+  endif()
+endif()
+if(WBIK_PYTHON_ENABLED)
+  set(WBIK_PYTHON_BUILD_DIR "${CMAKE_BINARY_DIR}/python")
+  set(WBIK_PYTHON_INSTALL_DIR
+      "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
+      CACHE STRING "Where the Python module is installed, relative to the install prefix")
+endif()
+
 if(WBIK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -67,6 +97,9 @@ if(WBIK_BUILD_EXAMPLES)
 endif()
 if(WBIK_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(WBIK_PYTHON_ENABLED)
+  add_subdirectory(python)
 endif()
 
 # Installation and the exported CMake package: find_package(wbik CONFIG REQUIRED) -> wbik::wbik.
