@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Installs wbik's build and test dependencies from Debian's packages (Debian 12 "bookworm"):
-# compiler, CMake, Eigen, urdfdom, GoogleTest, Google Benchmark and, as a test reference, KDL.
+# compiler, CMake, Eigen, urdfdom, GoogleTest, Google Benchmark, as a test reference KDL, and for
+# the Python module and its tests pybind11, the Python headers, numpy, pytest, dask.distributed
+# and matplotlib (for /usr/bin/python3).
 # Non-interactive and idempotent: packages already present are left as they are. Runs as root
 # (a fresh machine has no sudo) or through sudo.
 #
 #   bash scripts/install-deps.sh               # everything needed to build and test
-#   bash scripts/install-deps.sh --with-plots  # plus matplotlib for the pouring figures
+#   bash scripts/install-deps.sh --with-plots  # the same (matplotlib is now always installed)
 set -euo pipefail
 
 packages=(
@@ -13,6 +15,7 @@ packages=(
   libeigen3-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev libkdl-parser-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-distributed python3-matplotlib
 )
 for arg in "$@"; do
   case "$arg" in

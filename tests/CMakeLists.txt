@@ -27,7 +27,13 @@ foreach(source ${WBIK_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
 endforeach()
 
-# Install the library into a temporary prefix and build a small consumer project against it.
+# Install the library into a temporary prefix and build a small consumer project against it (and,
+# when the Python module is built, import it from the prefix).
+set(wbik_install_python_args "")
+if(WBIK_PYTHON_ENABLED)
+  set(wbik_install_python_args "-DPYTHON=${Python3_EXECUTABLE}"
+                               "-DPYTHON_INSTALL_DIR=${WBIK_PYTHON_INSTALL_DIR}")
+endif()
 add_test(NAME install_and_consume
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
@@ -35,5 +41,6 @@ add_test(NAME install_and_consume
     -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -DCONFIG=$<CONFIG>
     "-DGENERATOR=${CMAKE_GENERATOR}" "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
+    ${wbik_install_python_args}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
 set_tests_properties(install_and_consume PROPERTIES LABELS packaging TIMEOUT 600)

@@ -4,6 +4,7 @@
 #
 #   cmake -DSOURCE_DIR=<src> -DBINARY_DIR=<build> -DWORK_DIR=<scratch> -DCONSUMER_DIR=<dir>
 #         -DCONFIG=<build type> [-DGENERATOR=<name>] [-DCXX_COMPILER=<path>]
+#         [-DPYTHON=<interpreter> -DPYTHON_INSTALL_DIR=<site-packages relative to the prefix>]
 #         -P install_and_consume.cmake
 #
 # Any failure ends in message(FATAL_ERROR), which fails the test. The consumer gets no wbik-specific
@@ -57,6 +58,21 @@ foreach(header wbik/wbik.hpp wbik/model_builder.hpp wbik/kinematics.hpp wbik/urd
     message(FATAL_ERROR "install_and_consume: ${header} is not installed in ${prefix}/include")
   endif()
 endforeach()
+
+# The Python module: installed in the site-packages layout and importable from there alone.
+if(NOT "${PYTHON}" STREQUAL "")
+  file(GLOB python_module "${prefix}/${PYTHON_INSTALL_DIR}/wbik*.so")
+  if(NOT python_module)
+    message(FATAL_ERROR "install_and_consume: no Python module in ${prefix}/${PYTHON_INSTALL_DIR}")
+  endif()
+  run_step("import wbik from ${prefix}/${PYTHON_INSTALL_DIR}"
+    "${CMAKE_COMMAND}" -E env "PYTHONPATH=${prefix}/${PYTHON_INSTALL_DIR}" "${PYTHON}" -c
+    "import wbik; m = wbik.load_urdf('${SOURCE_DIR}/models/asimo21.urdf'); \
+assert wbik.__file__.startswith('${prefix}'), wbik.__file__; print('wbik python: ok', m.nq)")
+  if(NOT step_output MATCHES "wbik python: ok 21")
+    message(FATAL_ERROR "install_and_consume: importing the installed module:\n${step_output}")
+  endif()
+endif()
 
 set(generator_args "")
 if(NOT "${GENERATOR}" STREQUAL "")

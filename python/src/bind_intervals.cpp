@@ -8,9 +8,18 @@ namespace wbik::python {
 
 void bindIntervals(py::module_& m) {
   py::class_<Interval, std::shared_ptr<Interval>>(m, "Interval")
-      .def("bind", &Interval::bind, py::arg("task"), py::keep_alive<1, 2>(),
-           "Binds to the task it displaces (TaskSet.attach_interval does this); ValueError for "
-           "a task of the wrong kind or size.")
+      .def(
+          "bind",
+          [](Interval& interval, Task& task) {
+            const SharedInterval* holder = SharedInterval::holderOf(&interval);
+            if (holder && &holder->task() != &task)
+              throw py::value_error("bind: this interval is attached to task '" +
+                                    holder->task().name() + "'; detach it first");
+            interval.bind(task);
+          },
+          py::arg("task"), py::keep_alive<1, 2>(),
+          "Binds to the task it displaces (TaskSet.attach_interval does this); ValueError for "
+          "a task of the wrong kind or size.")
       .def(
           "apply",
           [](Interval& interval, const Eigen::Ref<const Eigen::VectorXd>& task_gradient) {

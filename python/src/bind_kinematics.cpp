@@ -32,6 +32,9 @@ int checkedFrame(const Model& model, int frame) {
 /// A frame given by index or by name (unknown names raise ModelError with suggestions).
 int frameArgument(const Model& model, const py::object& frame) {
   if (py::isinstance<py::str>(frame)) return model.frameIndex(frame.cast<std::string>());
+  if (!py::isinstance<py::int_>(frame))
+    throw py::type_error("a frame is given by its index (int) or name (str), got " +
+                         std::string(py::str(py::type::handle_of(frame).attr("__name__"))));
   return checkedFrame(model, frame.cast<int>());
 }
 
@@ -150,10 +153,6 @@ void bindKinematics(py::module_& m) {
       .def_readonly("revolute", &JointPath::Joint::revolute);
   py::class_<JointPath>(m, "JointPath")
       .def(py::init<>())
-      .def(py::init([](const Model& model, const py::object& frame) {
-             return JointPath(model, frameArgument(model, frame));
-           }),
-           py::arg("model"), py::arg("frame"), "The joints from frame up to the root.")
       .def(py::init([](const Model& model, const std::vector<int>& joints) {
              for (int j : joints)
                if (j < 0 || j >= model.numJoints())
@@ -161,6 +160,10 @@ void bindKinematics(py::module_& m) {
              return JointPath(model, joints);
            }),
            py::arg("model"), py::arg("joints"))
+      .def(py::init([](const Model& model, const py::object& frame) {
+             return JointPath(model, frameArgument(model, frame));
+           }),
+           py::arg("model"), py::arg("frame"), "The joints from frame up to the root.")
       .def_property_readonly("joints", &JointPath::joints)
       .def("empty", &JointPath::empty);
   py::class_<SplitPaths>(m, "SplitPaths")

@@ -119,6 +119,27 @@ void bindSolver(py::module_& m) {
 
   py::class_<JointLimitCost, Cost>(m, "JointLimitCost")
       .def(py::init<const Model&>(), py::arg("model"))
+      // The Cost interface again: the overloads below would hide it.
+      .def(
+          "value",
+          [](const JointLimitCost& cost, const Model& model, const Data& data,
+             const Eigen::Ref<const Eigen::VectorXd>& q) {
+            checkData(model, data);
+            if (q.size() != model.nv()) throw py::value_error("q must have nv entries");
+            return cost.value(model, data, q);
+          },
+          py::arg("model"), py::arg("data"), py::arg("q"))
+      .def(
+          "gradient",
+          [](const JointLimitCost& cost, const Model& model, const Data& data,
+             const Eigen::Ref<const Eigen::VectorXd>& q) {
+            checkData(model, data);
+            if (q.size() != model.nv()) throw py::value_error("q must have nv entries");
+            Eigen::VectorXd g(model.nv());
+            cost.gradient(model, data, q, g);
+            return g;
+          },
+          py::arg("model"), py::arg("data"), py::arg("q"))
       .def("set_weights", &JointLimitCost::setWeights, py::arg("weights"))
       .def_property_readonly("weights", &JointLimitCost::weights, py::return_value_policy::copy)
       .def(

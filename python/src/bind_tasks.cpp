@@ -376,13 +376,11 @@ void bindTasks(py::module_& m) {
           "attach_interval",
           [](TaskSet& set, Task& task, std::shared_ptr<Interval> interval) {
             if (!interval) throw py::type_error("attach_interval: the interval must not be None");
-            for (int i = 0; i < set.numTasks(); ++i) {
-              const auto* shared = dynamic_cast<const SharedInterval*>(set.interval(set.task(i)));
-              if (shared && shared->target() == interval && &set.task(i) != &task)
-                throw py::value_error(
-                    "attach_interval: this interval is already attached to task '" +
-                    set.task(i).name() + "'; make one interval per task");
-            }
+            const SharedInterval* holder = SharedInterval::holderOf(interval.get());
+            if (holder && &holder->task() != &task)
+              throw py::value_error("attach_interval: this interval is attached to task '" +
+                                    holder->task().name() +
+                                    "'; detach it first or make one interval per task");
             set.attachInterval<SharedInterval>(task, std::move(interval));
           },
           py::arg("task"), py::arg("interval"), py::keep_alive<3, 1>(),

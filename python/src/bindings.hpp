@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "wbik/wbik.hpp"
@@ -105,19 +106,47 @@ inline Eigen::Map<Eigen::VectorXd> inPlaceVector(const py::handle& object, const
 
 /// What a TaskSet holds for an interval made in Python: the interval itself stays owned by its
 /// Python object (and by this), so that replacing or detaching it never leaves a Python reference
-/// to a deleted object.
+/// to a deleted object. Each interval knows at most one holder (holderOf), so that it cannot be
+/// attached to two tasks at once: the first would then move the second's command.
 class SharedInterval final : public Interval {
  public:
   explicit SharedInterval(std::shared_ptr<Interval> target) : target_(std::move(target)) {}
-  void bind(Task& task) override { target_->bind(task); }
+  ~SharedInterval() override {
+    auto& holders = registry();
+    const auto it = holders.find(target_.get());
+    if (it != holders.end() && it->second == this) holders.erase(it);
+  }
+  SharedInterval(const SharedInterval&) = delete;
+  SharedInterval& operator=(const SharedInterval&) = delete;
+
+  void bind(Task& task) override {
+    target_->bind(task);
+    task_ = &task;
+    registry()[target_.get()] = this;
+  }
   void apply(const Eigen::Ref<const Eigen::VectorXd>& task_gradient) override {
     target_->apply(task_gradient);
   }
   void reset() override { target_->reset(); }
   const std::shared_ptr<Interval>& target() const { return target_; }
+  /// The task it was attached to (alive as long as this holder: both belong to one TaskSet).
+  const Task& task() const { return *task_; }
+
+  /// The holder through which a TaskSet applies `interval`, or null.
+  static const SharedInterval* holderOf(const Interval* interval) {
+    const auto it = registry().find(interval);
+    return it == registry().end() ? nullptr : it->second;
+  }
 
  private:
+  // Touched only with the GIL held (attach, detach and the destruction of a TaskSet).
+  static std::unordered_map<const Interval*, const SharedInterval*>& registry() {
+    static std::unordered_map<const Interval*, const SharedInterval*> holders;
+    return holders;
+  }
+
   std::shared_ptr<Interval> target_;
+  const Task* task_ = nullptr;
 };
 
 /// Python's repr of a value (for __repr__ of the option and status structs).

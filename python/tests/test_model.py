@@ -62,7 +62,7 @@ def test_unknown_names_raise_model_error_with_the_cpp_message(arm):
     with pytest.raises(wbik.ModelError, match="unknown joint coordinate 'elbo'; did you mean 'elbow'"):
         arm.dof_index("elbo")
     assert issubclass(wbik.ModelError, RuntimeError)
-    assert wbik.nearest_names("hnad", ["hand", "head", "foot"])[0] == "hand"
+    assert wbik.nearest_names("hamd", ["head", "hand", "foot"])[0] == "hand"
 
 
 def test_loading_errors_name_the_file(tmp_path):

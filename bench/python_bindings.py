@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""The cost of the Python bindings: per pouring step, the time of solver.step() called from a
+Python loop against the same steps run by a C++ loop in the module (wbik._time_steps), and the
+speed-up of two threads with one shared Model and their own Data and solvers.
+
+    PYTHONPATH=build/release/python /usr/bin/python3 bench/python_bindings.py
+
+The figures are the minimum over --repeats blocks of --steps steps each (the least disturbed
+block on a shared machine). docs/python.md lists them with the machine they were taken on.
+"""
+
+import argparse
+import importlib.util
+import sys
+import threading
+import time
+from pathlib import Path
+
+import wbik
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def load_example(name):
+    spec = importlib.util.spec_from_file_location(name, ROOT / "examples" / (name + ".py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+pouring = load_example("pouring")
+
+
+def pouring_set_up(model):
+    """Case 4 after the settle phase and into the pour: the set-up of BM_PouringStep."""
+    scenario = pouring.Scenario(model, pouring.PAPER_CASES[3], pouring.Settings())
+    for _ in range(700):
+        scenario.step()
+    return scenario
+
+
+def python_loop(solver, data, q, dt, steps):
+    step = solver.step
+    start = time.perf_counter()
+    for _ in range(steps):
+        step(data, q, dt)
+    return time.perf_counter() - start
+
+
+def overhead(model, steps, repeats):
+    s = pouring_set_up(model)
+    q0 = s.q.copy()
+    best_python = best_cpp = float("inf")
+    for _ in range(repeats):
+        s.q[:] = q0
+        best_cpp = min(best_cpp, wbik._time_steps(s.solver, s.data, s.q, s.settings.dt, steps))
+        s.q[:] = q0
+        best_python = min(best_python, python_loop(s.solver, s.data, s.q, s.settings.dt, steps))
+    return best_python / steps, best_cpp / steps
+
+
+def threads(model, steps, repeats):
+    """Seconds for two pouring loops run one after the other and in two threads."""
+    set_ups = [pouring_set_up(model), pouring_set_up(model)]
+    starts = [s.q.copy() for s in set_ups]
+
+    def loop(k):
+        s = set_ups[k]
+        python_loop(s.solver, s.data, s.q, s.settings.dt, steps)
+
+    best_serial = best_parallel = float("inf")
+    for _ in range(repeats):
+        for s, q0 in zip(set_ups, starts):
+            s.q[:] = q0
+        start = time.perf_counter()
+        loop(0)
+        loop(1)
+        best_serial = min(best_serial, time.perf_counter() - start)
+        for s, q0 in zip(set_ups, starts):
+            s.q[:] = q0
+        workers = [threading.Thread(target=loop, args=(k,)) for k in range(2)]
+        start = time.perf_counter()
+        for w in workers:
+            w.start()
+        for w in workers:
+            w.join()
+        best_parallel = min(best_parallel, time.perf_counter() - start)
+    return best_serial, best_parallel
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--steps", type=int, default=20000)
+    p.add_argument("--repeats", type=int, default=7)
+    a = p.parse_args(argv)
+    model = pouring.make_model(pouring.default_model())
+    python_step, cpp_step = overhead(model, a.steps, a.repeats)
+    print("pouring step, C++ loop:     %.3f us" % (1e6 * cpp_step))
+    print("pouring step, Python loop:  %.3f us" % (1e6 * python_step))
+    print("binding overhead per step:  %.3f us" % (1e6 * (python_step - cpp_step)))
+    serial, parallel = threads(model, a.steps, a.repeats)
+    print("two pouring loops: serial %.3f s, two threads %.3f s, speed-up %.2fx" % (
+        serial, parallel, serial / parallel))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
