@@ -67,8 +67,9 @@ if(NOT "${PYTHON}" STREQUAL "")
   endif()
   run_step("import wbik from ${prefix}/${PYTHON_INSTALL_DIR}"
     "${CMAKE_COMMAND}" -E env "PYTHONPATH=${prefix}/${PYTHON_INSTALL_DIR}" "${PYTHON}" -c
-    "import wbik; m = wbik.load_urdf('${SOURCE_DIR}/models/asimo21.urdf'); \
-assert wbik.__file__.startswith('${prefix}'), wbik.__file__; print('wbik python: ok', m.nq)")
+    # Lines, not semicolons: a ';' would split the argument into a CMake list.
+    "import wbik\nm = wbik.load_urdf('${SOURCE_DIR}/models/asimo21.urdf')\n\
+assert wbik.__file__.startswith('${prefix}'), wbik.__file__\nprint('wbik python: ok', m.nq)")
   if(NOT step_output MATCHES "wbik python: ok 21")
     message(FATAL_ERROR "install_and_consume: importing the installed module:\n${step_output}")
   endif()
