@@ -1,12 +1,15 @@
 #!/usr/bin/env python3
 """The cost of the Python bindings: per pouring step, the time of solver.step() called from a
 Python loop against the same steps run by a C++ loop in the module (wbik._time_steps), and the
-speed-up of two threads with one shared Model and their own Data and solvers.
+speed-up of two threads with one shared Model and their own Data and solvers, for the pouring
+step and for a step whose C++ part dominates (200 task rows).
 
     PYTHONPATH=build/release/python /usr/bin/python3 bench/python_bindings.py
 
 The figures are the minimum over --repeats blocks of --steps steps each (the least disturbed
-block on a shared machine). docs/python.md lists them with the machine they were taken on.
+block on a shared machine). docs/python.md lists them with the machine they were taken on, and
+the instruction counts of `--only python` and `--only cpp` under callgrind, which do not depend
+on the machine's load.
 """
 
 import argparse
@@ -15,6 +18,8 @@ import sys
 import threading
 import time
 from pathlib import Path
+
+import numpy as np
 
 import wbik
 
@@ -88,18 +93,72 @@ def threads(model, steps, repeats):
     return best_serial, best_parallel
 
 
+def chain_urdf(joints):
+    links = "".join('<link name="l%d"/>' % i for i in range(joints + 1))
+    chain = "".join(
+        '<joint name="j%d" type="revolute"><parent link="l%d"/><child link="l%d"/>'
+        '<origin xyz="0 0 0.01" rpy="0.01 0 0"/><axis xyz="%d %d 1"/>'
+        '<limit lower="-1" upper="1" effort="1" velocity="10"/></joint>'
+        % (i, i, i + 1, i % 2, 1 - i % 2) for i in range(joints))
+    return '<robot name="chain">%s%s</robot>' % (links, chain)
+
+
+def heavy_threads(steps, repeats, joints=200):
+    """As threads(), for a step whose C++ part dominates: a joint task on every coordinate of a
+    `joints`-joint chain (as many task rows)."""
+    model = wbik.load_urdf_string(chain_urdf(joints))
+    set_ups = []
+    for _ in range(2):
+        tasks = wbik.TaskSet()
+        tasks.add_joint_task(model).set_reference([0.0] * model.nq)
+        set_ups.append((wbik.Data(model), tasks, wbik.Solver(model, tasks)))
+
+    def loop(k):
+        data, _, solver = set_ups[k]
+        q = np.full(model.nq, 0.5)
+        python_loop(solver, data, q, 0.01, steps)
+
+    best_serial = best_parallel = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        loop(0)
+        loop(1)
+        best_serial = min(best_serial, time.perf_counter() - start)
+        workers = [threading.Thread(target=loop, args=(k,)) for k in range(2)]
+        start = time.perf_counter()
+        for w in workers:
+            w.start()
+        for w in workers:
+            w.join()
+        best_parallel = min(best_parallel, time.perf_counter() - start)
+    return best_serial, best_parallel
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--steps", type=int, default=20000)
     p.add_argument("--repeats", type=int, default=7)
+    p.add_argument("--only", choices=["python", "cpp"],
+                   help="run one loop of --steps steps and print nothing: for instruction counts "
+                   "under valgrind --tool=callgrind (docs/python.md)")
     a = p.parse_args(argv)
     model = pouring.make_model(pouring.default_model())
+    if a.only:
+        s = pouring_set_up(model)
+        if a.only == "python":
+            python_loop(s.solver, s.data, s.q, s.settings.dt, a.steps)
+        else:
+            wbik._time_steps(s.solver, s.data, s.q, s.settings.dt, a.steps)
+        return 0
     python_step, cpp_step = overhead(model, a.steps, a.repeats)
     print("pouring step, C++ loop:     %.3f us" % (1e6 * cpp_step))
     print("pouring step, Python loop:  %.3f us" % (1e6 * python_step))
     print("binding overhead per step:  %.3f us" % (1e6 * (python_step - cpp_step)))
     serial, parallel = threads(model, a.steps, a.repeats)
     print("two pouring loops: serial %.3f s, two threads %.3f s, speed-up %.2fx" % (
+        serial, parallel, serial / parallel))
+    serial, parallel = heavy_threads(max(1, a.steps // 200), a.repeats)
+    print("two 200-row loops: serial %.3f s, two threads %.3f s, speed-up %.2fx" % (
         serial, parallel, serial / parallel))
     return 0
 
