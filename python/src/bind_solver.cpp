@@ -198,9 +198,20 @@ void bindSolver(py::module_& m) {
       .def("__repr__", &statusRepr);
 
   py::class_<PySolver>(m, "Solver")
-      .def(py::init<const Model&, TaskSet&, const Cost*, const SolverOptions&>(), py::arg("model"),
-           py::arg("tasks"), py::arg("cost") = nullptr, py::arg("options") = SolverOptions{},
-           py::keep_alive<1, 2>(), py::keep_alive<1, 3>(), py::keep_alive<1, 4>(),
+      .def(py::init([](const Model& model, TaskSet& tasks, const Cost* cost,
+                       const SolverOptions& options) {
+             checkTasksFit(tasks, model);
+             const auto* limits = dynamic_cast<const JointLimitCost*>(cost);
+             if (limits && limits->weights().size() != model.nv())
+               throw py::value_error("the joint-limit cost was made for a model with " +
+                                     std::to_string(limits->weights().size()) +
+                                     " coordinates, the solver's has " +
+                                     std::to_string(model.nv()));
+             return std::make_unique<PySolver>(model, tasks, cost, options);
+           }),
+           py::arg("model"), py::arg("tasks"), py::arg("cost") = nullptr,
+           py::arg("options") = SolverOptions{}, py::keep_alive<1, 2>(), py::keep_alive<1, 3>(),
+           py::keep_alive<1, 4>(),
            "cost may be None. The solver keeps model, tasks and cost alive. ValueError for bad "
            "options.")
       .def_property(

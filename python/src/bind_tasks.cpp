@@ -145,6 +145,7 @@ void bindTasks(py::module_& m) {
           "update",
           [](Task& task, const Model& model, const Data& data) {
             checkData(model, data);
+            checkTaskFits(task, model);
             Eigen::MatrixXd J = Eigen::MatrixXd::Zero(task.dim(), model.nv());
             task.update(model, data, J);
             return J;
@@ -436,6 +437,7 @@ void bindTasks(py::module_& m) {
           "update",
           [](TaskSet& set, const Model& model, const Data& data) {
             checkData(model, data);
+            checkTasksFit(set, model);
             Eigen::MatrixXd J = Eigen::MatrixXd::Zero(std::max(set.maxDim(), 0), model.nv());
             const int rows = set.update(model, data, J);
             return Eigen::MatrixXd(J.topRows(rows));

@@ -149,6 +149,29 @@ class SharedInterval final : public Interval {
   const Task* task_ = nullptr;
 };
 
+/// ValueError unless every frame `task` reads and every column it writes exist in `model`: a task
+/// made for a bigger model would read past the end of Data's arrays. (A task that reads any frame,
+/// such as the centre of mass, cannot be checked this way.)
+inline void checkTaskFits(const Task& task, const Model& model) {
+  std::vector<int> frames, columns;
+  bool fits = true;
+  if (task.framesRead(frames))
+    for (int f : frames)
+      fits = fits && f < model.numFrames();
+  if (fits && task.columnsWritten(model, columns))
+    for (int c : columns)
+      fits = fits && c < model.nv();
+  if (!fits)
+    throw py::value_error("task '" + task.name() + "' was made for another model than '" +
+                          model.spec().name +
+                          "' (it reads frames or writes coordinates the model " + "does not have)");
+}
+
+inline void checkTasksFit(const TaskSet& tasks, const Model& model) {
+  for (int i = 0; i < tasks.numTasks(); ++i)
+    checkTaskFits(tasks.task(i), model);
+}
+
 /// Python's repr of a value (for __repr__ of the option and status structs).
 inline std::string reprOf(const py::handle& value) {
   return std::string(py::repr(value));

@@ -209,3 +209,18 @@ def test_low_pass_trajectory_closed_forms():
         wbik.LowPassTrajectory(T, 1.0, order=9)
     with pytest.raises(ValueError):
         wbik.LowPassTrajectory(0.0, 1.0)
+
+
+def test_parts_of_another_model_are_refused(arm, asimo):
+    tasks = wbik.TaskSet()
+    tasks.add_position_task(asimo, "glass_orifice")  # frame 26: the arm has 5
+    with pytest.raises(ValueError, match="another model"):
+        wbik.Solver(arm, tasks)
+    with pytest.raises(ValueError, match="another model"):
+        tasks.update(arm, wbik.Data(arm))
+    with pytest.raises(ValueError, match="another model"):
+        wbik.JointTask(asimo, ["r_wrist"]).update(arm, wbik.Data(arm))
+    own = wbik.TaskSet()
+    own.add_position_task(arm, "slider")
+    with pytest.raises(ValueError, match="joint-limit cost was made for a model with 21"):
+        wbik.Solver(arm, own, wbik.JointLimitCost(asimo))
