@@ -166,11 +166,16 @@ def run(model, intervals, settings):
     s = Scenario(model, intervals, settings)
     tip, orifice = model.frame_index("bottle_tip"), model.frame_index("glass_orifice")
     box = np.array([intervals.xy_mm * 1e-3, intervals.xy_mm * 1e-3, intervals.z_mm * 1e-3])
-    lower, upper = model.lower_limits - 1e-9, model.upper_limits + 1e-9
+    lower_limits, upper_limits = model.lower_limits, model.upper_limits
+    lower, upper = lower_limits - 1e-9, upper_limits + 1e-9
+    glass_low, glass_high = np.full(3, math.inf), np.full(3, -math.inf)
     r = dict(peak_cost=0.0, peak_cost_time=0.0, max_relpos_error_mm=0.0,
              max_inclination_error_deg=0.0, max_glass_axis_error_deg=0.0,
-             max_interval_violation=0.0, joint_limit_violations=0, max_joint_accel=0.0,
-             max_glass_tilt_deg=0.0, failed_steps=0, finite=True)
+             max_interval_violation=0.0, joint_limit_violations=0,
+             min_limit_distance=math.inf, closest_limit_coordinate=-1, closest_limit_time=0.0,
+             max_joint_accel=0.0, max_glass_tilt_deg=0.0, max_box_use=np.zeros(3),
+             glass_travel_mm=np.zeros(3), glass_height_min=0.0, glass_height_max=0.0,
+             failed_steps=0, finite=True)
     steps = int(math.floor(settings.duration / settings.dt + 0.5))
     dt2 = settings.dt * settings.dt
     q_prev, q_prev2 = s.q.copy(), s.q.copy()
@@ -185,6 +190,11 @@ def run(model, intervals, settings):
         t = s.time
         settled = t > settings.settle_time
         r["joint_limit_violations"] += int(np.count_nonzero((q < lower) | (q > upper)))
+        distances = np.minimum(q - lower_limits, upper_limits - q)
+        closest = int(np.argmin(distances))  # the first of equal ones, as a loop with '<' finds
+        if distances[closest] < r["min_limit_distance"]:
+            r["min_limit_distance"] = float(distances[closest])
+            r["closest_limit_coordinate"], r["closest_limit_time"] = closest, t
         if settled and k >= 2:
             acc = float(np.abs((q - 2.0 * q_prev + q_prev2) / dt2).max())
             r["max_joint_accel"] = max(r["max_joint_accel"], acc)
@@ -205,31 +215,55 @@ def run(model, intervals, settings):
             r["max_glass_axis_error_deg"] = max(r["max_glass_axis_error_deg"],
                                                 max(0.0, tilt / DEG - intervals.cone_deg))
             r["max_glass_tilt_deg"] = max(r["max_glass_tilt_deg"], tilt / DEG)
+        if t >= settings.pour_time:
+            glass_low = np.minimum(glass_low, s.point(orifice))
+            glass_high = np.maximum(glass_high, s.point(orifice))
         if s.box is not None:
-            over = np.maximum(np.abs(s.box.displacement) - box, 0.0)
+            displacement = s.box.displacement
+            over = np.maximum(np.abs(displacement) - box, 0.0)
             r["max_interval_violation"] = max(r["max_interval_violation"], 1e3 * float(over.max()))
+            for i in range(3):
+                if box[i] > 0.0:
+                    r["max_box_use"][i] = max(r["max_box_use"][i], abs(displacement[i]) / box[i])
         if s.cone is not None:
             r["max_interval_violation"] = max(
                 r["max_interval_violation"],
                 max(0.0, s.cone.displacement_angle / DEG - intervals.cone_deg))
+    if np.isfinite(glass_low).all():
+        r["glass_travel_mm"] = 1e3 * (glass_high - glass_low)
+        r["glass_height_min"], r["glass_height_max"] = float(glass_low[2]), float(glass_high[2])
     return r
 
 
-def summary_json(results, reference_peak):
+def summary_json(model, results, reference_peak):
     """The JSON of `pouring --summary-json`, numbers with 10 significant digits as there."""
     def number(x):
         return "%.10g" % x
 
+    def vector(v):
+        return "[" + ",".join(number(x) for x in v) + "]"
+
     cases = []
     for index, r in results:
+        closest = r["closest_limit_coordinate"]
         fields = [("case", str(index)), ("peak_cost", number(r["peak_cost"])),
+                  ("peak_cost_time", number(r["peak_cost_time"])),
                   ("peak_cost_ratio", number(r["peak_cost"] / reference_peak)),
                   ("max_relpos_error_mm", number(r["max_relpos_error_mm"])),
                   ("max_inclination_error_deg", number(r["max_inclination_error_deg"])),
                   ("max_glass_axis_error_deg", number(r["max_glass_axis_error_deg"])),
                   ("max_interval_violation", number(r["max_interval_violation"])),
                   ("joint_limit_violations", str(r["joint_limit_violations"])),
-                  ("max_joint_accel_rad_s2", number(r["max_joint_accel"]))]
+                  ("min_limit_distance", number(r["min_limit_distance"])),
+                  ("closest_limit_coordinate",
+                   '"%s"' % (model.dof_names[closest] if closest >= 0 else "")),
+                  ("closest_limit_time", number(r["closest_limit_time"])),
+                  ("max_joint_accel_rad_s2", number(r["max_joint_accel"])),
+                  ("max_glass_tilt_deg", number(r["max_glass_tilt_deg"])),
+                  ("max_box_use", vector(r["max_box_use"])),
+                  ("glass_travel_mm", vector(r["glass_travel_mm"])),
+                  ("glass_height_min", number(r["glass_height_min"])),
+                  ("glass_height_max", number(r["glass_height_max"]))]
         cases.append("{" + ",".join('"%s":%s' % f for f in fields) + "}")
     text = '{"cases":[' + ",".join(cases) + "]}\n"
     json.loads(text)  # well-formed
@@ -238,16 +272,16 @@ def summary_json(results, reference_peak):
 
 def print_table(results, intervals_of, reference_peak):
     print("case  cone  xy    z     peak cost  ratio   relpos err  incl err  glass err  interval  "
-          "limit  max|qdd|   glass tilt\n"
+          "limit    max|qdd|   glass tilt\n"
           "      [deg] [mm]  [mm]             to 1    [mm]        [deg]     [deg]      viol.     "
-          "viol.  [rad/s^2]  [deg]")
+          "dist.    [rad/s^2]  [deg]")
     for index, r in results:
         i = intervals_of[index]
-        print("%-5d %-5.0f %-5.0f %-5.0f %-10.4f %-7.3f %-11.4f %-9.4f %-10.4f %-9.2g %-6d %-10.2f "
+        print("%-5d %-5.0f %-5.0f %-5.0f %-10.4f %-7.3f %-11.4f %-9.4f %-10.4f %-9.2g %-8.4f %-10.2f "
               "%.1f" % (index, i.cone_deg, i.xy_mm, i.z_mm, r["peak_cost"],
                         r["peak_cost"] / reference_peak, r["max_relpos_error_mm"],
                         r["max_inclination_error_deg"], r["max_glass_axis_error_deg"],
-                        r["max_interval_violation"], r["joint_limit_violations"],
+                        r["max_interval_violation"], r["min_limit_distance"],
                         r["max_joint_accel"], r["max_glass_tilt_deg"]))
 
 
@@ -304,7 +338,7 @@ def main(argv=None):
     reference_peak = reference["peak_cost"]
     print_table(results, cases, reference_peak)
     if a.summary_json:
-        Path(a.summary_json).write_text(summary_json(results, reference_peak))
+        Path(a.summary_json).write_text(summary_json(model, results, reference_peak))
     return 0 if all(r["finite"] and r["failed_steps"] == 0 for _, r in results) else 1
 
 

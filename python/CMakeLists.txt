@@ -36,9 +36,13 @@ if(WBIK_BUILD_TESTS)
   endif()
   foreach(test_file ${WBIK_PYTHON_TESTS})
     get_filename_component(name ${test_file} NAME_WE)
+    set(selection "")
+    if(NOT TARGET pouring)  # the comparison with the C++ binary needs the binary
+      set(selection -k "not summary_of_the_cpp_binary")
+    endif()
     # -p no:cacheprovider: no .pytest_cache in the source tree.
     add_test(NAME python_${name}
-      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file})
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file} ${selection})
     set_tests_properties(python_${name} PROPERTIES
       ENVIRONMENT "${wbik_python_test_env}" LABELS python TIMEOUT 600)
   endforeach()

@@ -21,12 +21,18 @@ def assert_same_summary(cpp, python):
     for a, b in zip(cpp["cases"], python["cases"]):
         assert a.keys() == b.keys()
         for key in a:
-            assert math.isclose(a[key], b[key], rel_tol=1e-9, abs_tol=1e-9), (a["case"], key)
+            x, y = a[key], b[key]
+            if isinstance(x, str):
+                assert x == y, (a["case"], key)
+                continue
+            assert np.shape(x) == np.shape(y), (a["case"], key)
+            for u, v in zip(np.atleast_1d(x), np.atleast_1d(y)):
+                assert math.isclose(u, v, rel_tol=1e-9, abs_tol=1e-9), (a["case"], key)
 
 
-@pytest.mark.skipif(not POURING_BINARY, reason="the C++ pouring binary is not built "
-                    "(WBIK_BUILD_EXAMPLES=OFF)")
 def test_pouring_py_writes_the_summary_of_the_cpp_binary(tmp_path):
+    # ctest leaves this test out when the examples are not built (WBIK_BUILD_EXAMPLES=OFF).
+    assert POURING_BINARY, "WBIK_POURING_BINARY must name the C++ pouring binary"
     cpp_json, py_json = tmp_path / "cpp.json", tmp_path / "py.json"
     subprocess.run([POURING_BINARY, "--summary-json", str(cpp_json)], check=True,
                    stdout=subprocess.DEVNULL, timeout=300)

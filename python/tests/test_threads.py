@@ -58,7 +58,9 @@ def chain_urdf(joints):
 
 def main_thread_runs_during(call, repeats):
     """How many of `repeats` calls of `call` (in a second thread) had the main thread executing
-    Python while the call was inside C++. With the GIL held during the call this is 0."""
+    Python in the first half of the call. With the GIL held during the call this is 0: the main
+    thread can only run once the call has returned (then, before the worker reads the clock
+    again, hence only the first half of each window counts)."""
     windows, ticks, done = [], [], threading.Event()
 
     def worker():
@@ -74,7 +76,7 @@ def main_thread_runs_during(call, repeats):
         ticks.append(time.perf_counter())
     thread.join()
     ticks = np.array(ticks)
-    return sum(int(np.any((ticks > a) & (ticks < b))) for a, b in windows)
+    return sum(int(np.any((ticks > a) & (ticks < a + 0.5 * (b - a)))) for a, b in windows)
 
 
 def test_the_gil_is_released_in_the_heavy_calls():
@@ -98,3 +100,6 @@ def test_the_gil_is_released_in_the_heavy_calls():
     }
     for name, (call, repeats) in calls.items():
         assert main_thread_runs_during(call, repeats) > 0, name
+    # The control: loading a model holds the GIL, and the measure sees it.
+    xml = chain_urdf(20000)
+    assert main_thread_runs_during(lambda: wbik.load_urdf_string(xml), 3) == 0
