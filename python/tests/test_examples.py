@@ -34,8 +34,8 @@ def test_pouring_py_writes_the_summary_of_the_cpp_binary(tmp_path):
     # ctest leaves this test out when the examples are not built (WBIK_BUILD_EXAMPLES=OFF).
     assert POURING_BINARY, "WBIK_POURING_BINARY must name the C++ pouring binary"
     cpp_json, py_json = tmp_path / "cpp.json", tmp_path / "py.json"
-    subprocess.run([POURING_BINARY, "--summary-json", str(cpp_json)], check=True,
-                   stdout=subprocess.DEVNULL, timeout=300)
+    cpp_run = subprocess.run([POURING_BINARY, "--summary-json", str(cpp_json)], check=True,
+                             capture_output=True, text=True, timeout=300)
     run = subprocess.run([sys.executable, str(SOURCE_DIR / "examples" / "pouring.py"),
                           "--summary-json", str(py_json)], check=True, capture_output=True,
                          text=True, timeout=600)
@@ -43,7 +43,7 @@ def test_pouring_py_writes_the_summary_of_the_cpp_binary(tmp_path):
     assert_same_summary(cpp, python)
     peaks = [c["peak_cost"] for c in python["cases"]]
     np.testing.assert_allclose(peaks, [1.2626, 0.8081, 0.7932, 0.6943], atol=5e-5)
-    assert "peak cost" in run.stdout
+    assert "peak cost" in run.stdout and run.stdout == cpp_run.stdout  # the same table
 
 
 def test_pouring_py_rejects_bad_options():
