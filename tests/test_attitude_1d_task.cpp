@@ -538,6 +538,10 @@ TEST(Attitude1DTask, WithoutPoleZonesTheSameTrackingJumps) {
   print("ASIMO left arm without pole zones", 0.002, r);
   EXPECT_GT(r.max_tilt_axis_rate, 20.0 * kPi);
   EXPECT_GT(r.max_acceleration, 100.0);
+  // docs/attitude-tasks.md, "Measured", third row: at most 10 % above the figures printed there.
+  EXPECT_LE(r.max_error / kDeg, 1.1 * 0.13);
+  EXPECT_LE(r.max_acceleration, 1.1 * 550.0);
+  EXPECT_LE(r.max_tilt_axis_rate / kDeg, 1.1 * 44000.0);
 }
 
 TEST(Attitude1DTask, ResetHeldAxisTakesTheAxisFromTheCurrentMotion) {
