@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
+#include <iostream>
 #include <limits>
 #include <random>
 #include <string>
@@ -15,6 +16,8 @@
 #include "wbik/errors.hpp"
 #include "wbik/kinematics.hpp"
 #include "wbik/model_builder.hpp"
+#include "wbik/trajectory.hpp"
+#include "wbik/urdf.hpp"
 
 namespace {
 
@@ -384,6 +387,40 @@ TEST(Model, RevoluteJointsAreExactlyTheRevoluteElementaryJoints) {
   }
   // ASIMO: 21 coordinates, 5 of them prismatic (heel x, y and the upper body's x, y, z).
   EXPECT_EQ(wbik_test::asimo().revoluteJoints().size(), 16u);
+}
+
+}  // namespace
+
+namespace {
+
+// docs/getting-started.md, "A first program": the same code, and the output printed there
+// (6 significant digits; the Jacobian's prediction of a 1e-4 rad motion to within 1 %).
+TEST(Model, FirstProgramOfGettingStartedPrintsWhatTheDocsShow) {
+  const wbik::Model model = wbik::loadUrdfFile(wbik_test::modelPath("asimo21.urdf"));
+  wbik::Data data(model);
+  EXPECT_EQ(model.nq(), 21);
+  EXPECT_EQ(model.numFrames(), 29);
+  const Eigen::VectorXd q = model.zeroPoints();
+  wbik::forwardKinematics(model, data, q);
+  const int hand = model.frameIndex("l_hand_ref");
+  const Eigen::Vector3d p = wbik::framePoint(data, hand, Eigen::Vector3d::Zero());
+  std::cout << "left hand at " << p.transpose() << " m\n";
+  EXPECT_NEAR(p.x(), 0.335672, 5e-7);
+  EXPECT_NEAR(p.y(), 0.490396, 5e-7);
+  EXPECT_NEAR(p.z(), 1.08653, 5e-6);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, model.nv());
+  wbik::frameJacobian(model, data, hand, J);
+  const Eigen::VectorXd dq = Eigen::VectorXd::Constant(model.nv(), 1e-4);
+  wbik::forwardKinematics(model, data, q + dq);
+  const Eigen::Vector3d moved = wbik::framePoint(data, hand, Eigen::Vector3d::Zero());
+  const Eigen::Vector3d predicted = J.topRows<3>() * dq;
+  std::cout << "predicted hand motion " << predicted.transpose() << "\n"
+            << "actual hand motion    " << (moved - p).transpose() << "\n";
+  EXPECT_LT((predicted - (moved - p)).norm(), 0.01 * (moved - p).norm());
+  wbik::LowPassTrajectory<3> reference(0.1, 0.5);
+  for (int i = 0; i < 1000; ++i)
+    reference.step(1.0, 0.004);
+  EXPECT_NEAR(reference.value(), 1.0, 5e-7);
 }
 
 }  // namespace
