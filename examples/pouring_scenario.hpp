@@ -252,6 +252,10 @@ struct CaseResult {
   double closest_limit_time = 0.0;    // ... and when [s]
   double max_joint_accel = 0.0;       // |qddot| after the settle time [rad/s^2, m/s^2]
   double max_glass_tilt_deg = 0.0;    // how much of the cone was used
+  // After the settle time: how long the coordinate pinned longest stayed within 1e-6 of a limit
+  // (positions are clamped, so a pinned joint is never a limit violation) [s], and which one.
+  double longest_time_on_a_limit = 0.0;
+  int longest_on_a_limit_coordinate = -1;
   Eigen::Vector3d max_box_use = Eigen::Vector3d::Zero();      // max |x_disp_i| / half-size_i
   Eigen::Vector3d glass_travel_mm = Eigen::Vector3d::Zero();  // extent of the glass orifice's
   double glass_height_min = 0.0, glass_height_max = 0.0;      // path from pour_time on [m]
@@ -274,6 +278,7 @@ inline CaseResult run(const Model& model, const Intervals& intervals, const Sett
   Eigen::VectorXd q_prev = s.q(), q_prev2 = s.q();
   Eigen::Vector3d glass_low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d glass_high = -glass_low;
+  std::vector<double> time_on_a_limit(static_cast<std::size_t>(model.nq()), 0.0);
   for (int k = 0; k < steps; ++k) {
     if (!s.step().ok()) ++r.failed_steps;
     const Eigen::VectorXd& q = s.q();
@@ -290,6 +295,12 @@ inline CaseResult run(const Model& model, const Intervals& intervals, const Sett
           std::min(q[i] - model.lowerLimits()[i], model.upperLimits()[i] - q[i]);
       if (distance < r.min_limit_distance)
         r.min_limit_distance = distance, r.closest_limit_coordinate = i, r.closest_limit_time = t;
+      if (settled && distance <= 1e-6) {
+        double& pinned = time_on_a_limit[static_cast<std::size_t>(i)];
+        pinned += settings.dt;
+        if (pinned > r.longest_time_on_a_limit)
+          r.longest_time_on_a_limit = pinned, r.longest_on_a_limit_coordinate = i;
+      }
     }
     if (settled && k >= 2) {
       const double acc =

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <iterator>
+#include <string>
 #include <vector>
 
 #include "pouring_scenario.hpp"
@@ -207,13 +208,145 @@ TEST(PouringFigures, PhiReferenceEvents) {
   EXPECT_NEAR(fastest, figures::kPhiMaxRateDegS, figures::kPhiRateBand);
 }
 
+/// The runs of docs/pouring.md's sensitivity table: sensitivityVariants() (the rows of
+/// `pouring --sensitivity`), then the three rows measured only with `run`.
+struct SensitivityRun {
+  std::string name;
+  CaseResult one, four;
+  std::vector<std::string> names;
+};
+
+const std::vector<SensitivityRun>& sensitivityRuns() {
+  static const std::vector<SensitivityRun> runs = [] {
+    std::vector<SensitivityVariant> variants = sensitivityVariants();
+    SensitivityVariant human{"all four human-like", ModelChoices(), Settings()};
+    human.choices.wrist_range = 1.6;
+    human.choices.shoulder_yaw_range = 1.6;
+    human.choices.natural_zero_points = false;
+    human.choices.grip_from_base = 0.135;
+    variants.push_back(human);
+    for (const double dt : {0.001, 0.005}) {
+      SensitivityVariant v{"dt = " + std::to_string(dt), ModelChoices(), Settings()};
+      v.settings.dt = dt;
+      variants.push_back(v);
+    }
+    std::vector<SensitivityRun> out;
+    for (const SensitivityVariant& v : variants) {
+      const wbik::Model m = makeModel(wbik_test::modelPath("asimo21.urdf"), v.choices);
+      const auto cases = paperCases();
+      out.push_back(
+          {v.name, run(m, cases[0], v.settings), run(m, cases[3], v.settings), m.dofNames()});
+    }
+    return out;
+  }();
+  return runs;
+}
+
 TEST(PouringFigures, SensitivityRatios) {
-  const auto variants = sensitivityVariants();
-  ASSERT_EQ(variants.size(), std::size(figures::kSensitivityRatios));
-  for (std::size_t i = 0; i < variants.size(); ++i)
-    EXPECT_NEAR(caseFourRatio(wbik_test::modelPath("asimo21.urdf"), variants[i]),
-                figures::kSensitivityRatios[i], figures::kRatioBand)
-        << variants[i].name;
+  const auto& runs = sensitivityRuns();
+  ASSERT_EQ(sensitivityVariants().size(), std::size(figures::kSensitivityRatios));
+  for (std::size_t i = 0; i < std::size(figures::kSensitivityRatios); ++i)
+    EXPECT_NEAR(runs[i].four.peak_cost / runs[i].one.peak_cost, figures::kSensitivityRatios[i],
+                figures::kRatioBand)
+        << runs[i].name;
+  ASSERT_EQ(runs.size(),
+            std::size(figures::kSensitivityRatios) + std::size(figures::kExtraSensitivityRatios));
+  for (std::size_t k = 0; k < std::size(figures::kExtraSensitivityRatios); ++k) {
+    const SensitivityRun& r = runs[std::size(figures::kSensitivityRatios) + k];
+    EXPECT_NEAR(r.four.peak_cost / r.one.peak_cost, figures::kExtraSensitivityRatios[k],
+                figures::kRatioBand)
+        << r.name;
+  }
+}
+
+/// Two-sided: within 10 % of the printed figure, or half a unit of its last printed digit.
+void expectAbout(double measured, double figure, double half_digit, const char* what) {
+  EXPECT_NEAR(measured, figure, std::max(figures::kSensitivityBand * figure, half_digit)) << what;
+}
+
+TEST(PouringFigures, SensitivityTable) {
+  const auto& runs = sensitivityRuns();
+  ASSERT_EQ(runs.size(), std::size(figures::kSensitivityTable));
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const SensitivityRun& r = runs[i];
+    const figures::SensitivityFigures& f = figures::kSensitivityTable[i];
+    SCOPED_TRACE(r.name);
+    const std::string pinned =
+        r.one.longest_on_a_limit_coordinate < 0
+            ? std::string()
+            : r.names[static_cast<std::size_t>(r.one.longest_on_a_limit_coordinate)];
+    std::printf(
+        "%-32s %.4f %.4f %.4f | %.4f mm %.4f deg | %.2f / %.2f | %.3f s %s | case 4 %.3f "
+        "s, case 1 peak at %.3f s\n",
+        r.name.c_str(), r.one.peak_cost, r.four.peak_cost, r.four.peak_cost / r.one.peak_cost,
+        r.one.max_relpos_error_mm, r.one.max_inclination_error_deg, r.one.max_joint_accel,
+        r.four.max_joint_accel, r.one.longest_time_on_a_limit, pinned.c_str(),
+        r.four.longest_time_on_a_limit, r.one.peak_cost_time);
+    EXPECT_NEAR(r.one.peak_cost, f.case1_peak, figures::kSensitivityPeakBand);
+    EXPECT_NEAR(r.four.peak_cost, f.case4_peak, figures::kSensitivityPeakBand);
+    expectAbout(r.one.max_relpos_error_mm, f.case1_relpos_mm, 0.0005, "case 1 relpos err");
+    expectAbout(r.one.max_inclination_error_deg, f.case1_incl_deg, 0.005, "case 1 incl err");
+    expectAbout(r.one.max_joint_accel, f.case1_accel, 0.05, "case 1 max |qdd|");
+    expectAbout(r.four.max_joint_accel, f.case4_accel, 0.05, "case 4 max |qdd|");
+    EXPECT_NEAR(r.one.longest_time_on_a_limit, f.case1_on_limit_s, figures::kOnLimitBand);
+    EXPECT_EQ(pinned, f.case1_on_limit);
+  }
+  EXPECT_NEAR(runs[2].four.longest_time_on_a_limit, figures::kShoulderYawCase4OnLimitS,
+              figures::kOnLimitBand);
+  EXPECT_NEAR(runs[5].one.peak_cost_time, figures::kMiddleGripPeakTime, figures::kOnLimitBand);
+}
+
+TEST(PouringFigures, CostPlateauAndSettlingOfFigure9) {
+  const std::vector<Sample> log = logOf(0);
+  std::size_t from = log.size(), to = 0;
+  for (std::size_t i = 0; i < log.size(); ++i)
+    if (log[i].t > Settings().settle_time && log[i].cost > figures::kPlateauCost)
+      from = std::min(from, i), to = i;
+  ASSERT_LT(from, log.size());
+  for (std::size_t i = from; i <= to; ++i)
+    EXPECT_GT(log[i].cost, figures::kPlateauCost) << "a dip in the plateau at t = " << log[i].t;
+  std::printf("case 1 above %.2f from %.3f s to %.3f s\n", figures::kPlateauCost, log[from].t,
+              log[to].t);
+  EXPECT_NEAR(log[from].t, figures::kPlateauFrom, figures::kPlateauBand);
+  EXPECT_NEAR(log[to].t, figures::kPlateauTo, figures::kPlateauBand);
+
+  // The first second, on the logged samples Fig. 9 draws.
+  std::size_t spike = 0, reached = log.size();
+  for (std::size_t i = 0; i < log.size() && log[i].t <= Settings().settle_time; ++i) {
+    if (log[i].cost > log[spike].cost) spike = i;
+    const double off_mm = 1e3 * (log[i].relative - Eigen::Vector3d(0, 0, 0.2)).norm();
+    if (off_mm > figures::kReachedWithinMm)
+      reached = log.size();
+    else if (reached == log.size())
+      reached = i;
+  }
+  ASSERT_LT(reached, log.size()) << "not within 1 mm by the end of the first second";
+  std::printf("first second: spike at %.3f s, within 1 mm from %.3f s\n", log[spike].t,
+              log[reached].t);
+  EXPECT_NEAR(log[spike].t, figures::kSpikeTime, figures::kSpikeBand);
+  EXPECT_NEAR(log[reached].t, figures::kReachedTime, figures::kSpikeBand);
+}
+
+TEST(PouringFigures, StartPostureOffsetOfTheModelDocs) {
+  Scenario s(model(), paperCases()[0], Settings());
+  const Eigen::Vector3d offset = 1e3 * (s.point("bottle_tip") - s.point("glass_orifice"));
+  std::printf("start: bottle tip %.3f mm sideways, %.3f mm above the glass orifice\n",
+              offset.head<2>().norm(), offset.z());
+  EXPECT_NEAR(offset.head<2>().norm(), figures::kStartSidewaysMm, figures::kStartBandMm);
+  EXPECT_GT(offset.y(), 0.0) << "to the left (+y)";
+  EXPECT_NEAR(offset.z(), figures::kStartAboveMm, figures::kStartBandMm);
+  // docs/model.md, "Standing posture": fk_demo's table, positions and axes printed to 0.001.
+  for (const figures::StartFrame& f : figures::kStartFrames) {
+    SCOPED_TRACE(f.name);
+    EXPECT_LT((s.point(f.name) - Eigen::Vector3d(f.position[0], f.position[1], f.position[2]))
+                  .cwiseAbs()
+                  .maxCoeff(),
+              figures::kStartFrameBand);
+    EXPECT_LT((s.axis(f.name) - Eigen::Vector3d(f.z_axis[0], f.z_axis[1], f.z_axis[2]))
+                  .cwiseAbs()
+                  .maxCoeff(),
+              figures::kStartFrameBand);
+  }
 }
 
 TEST(PouringFigures, AWiderConeAsInYourOwnIntervals) {

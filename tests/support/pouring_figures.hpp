@@ -81,6 +81,69 @@ inline constexpr double kPhiMaxRateDegS = 68.8, kPhiRateBand = 0.05;
 inline constexpr double kSensitivityRatios[11] = {0.550, 0.632, 0.543, 0.533, 0.726, 0.696,
                                                   0.554, 0.550, 0.565, 0.549, 0.546};
 
+// docs/pouring.md, "Sensitivity", the table measured with wbik::pouring::run: the 11 variants of
+// sensitivityVariants(), then "all four human-like", dt = 1 ms and dt = 5 ms. Peaks band 0.0005
+// (3 decimals); errors and accelerations two-sided within 10 % (or half a unit of the last
+// printed digit, whichever is larger: the claims here are that a case tracks or that it fails);
+// times on a limit band 0.005 s (0 for "never").
+struct SensitivityFigures {
+  double case1_peak, case4_peak;
+  double case1_relpos_mm, case1_incl_deg;
+  double case1_accel, case4_accel;
+  double case1_on_limit_s;
+  const char* case1_on_limit;  // the coordinate, or "" for never
+};
+inline constexpr SensitivityFigures kSensitivityTable[14] = {
+    // case 1  case 4  relpos  incl   |qdd| 1  |qdd| 4  on a limit
+    {1.263, 0.694, 0.002, 0.05, 11.3, 14.7, 0.0, ""},                // as built
+    {1.279, 0.809, 0.28, 0.05, 48.9, 20.8, 1.81, "l_shoulder_yaw"},  // wrist +-1.6
+    {1.646, 0.893, 15.8, 2.69, 581, 123, 2.56, "l_shoulder_yaw"},    // shoulder yaw +-1.6
+    {1.092, 0.582, 0.002, 0.04, 11.7, 18.6, 0.0, ""},                // shoulder yaw +-2.4
+    {1.723, 1.252, 0.002, 0.01, 6.6, 20.1, 0.0, ""},                 // mid-range zero points
+    {0.863, 0.600, 3.46, 1.75, 205, 17.2, 0.04, "ub_roll"},          // bottle at its middle
+    {1.263, 0.699, 0.002, 0.05, 9.4, 14.0, 0.0, ""},                 // null-space step x0.5
+    {1.263, 0.694, 0.003, 0.08, 19.0, 17.5, 0.0, ""},                // null-space step x2
+    {1.263, 0.714, 0.002, 0.05, 11.3, 18.9, 0.0, ""},                // interval steps x0.5
+    {1.263, 0.693, 0.002, 0.05, 11.3, 10.0, 0.0, ""},                // interval steps x2
+    {1.263, 0.689, 0.002, 0.05, 11.3, 61.1, 0.0, ""},                // no slow-down band
+    {1.870, 1.572, 17.1, 4.16, 1320, 20.7, 1.80, "l_shoulder_yaw"},  // all four human-like
+    {1.263, 0.694, 0.001, 0.02, 10.3, 14.5, 0.0, ""},                // dt = 1 ms
+    {1.263, 0.694, 0.015, 0.11, 17.6, 15.5, 0.0, ""},                // dt = 5 ms
+};
+// The ratio of the three rows beyond `pouring --sensitivity` (band 0.0005): all four human-like,
+// dt = 1 ms, dt = 5 ms ("dt 1 ms, 2 ms and 5 ms give the same 0.550").
+inline constexpr double kExtraSensitivityRatios[3] = {0.841, 0.550, 0.550};
+inline constexpr double kSensitivityPeakBand = 0.0005, kSensitivityBand = 0.10;
+inline constexpr double kOnLimitBand = 0.005;
+// The same table: with shoulder yaw +-1.6 rad case 4 is pinned too, 2.07 s; with the bottle held
+// at its middle case 1's peak is at t = 1.04 s.
+inline constexpr double kShoulderYawCase4OnLimitS = 2.07, kMiddleGripPeakTime = 1.04;
+
+// docs/pouring.md, "Fig. 9", case 1 on the logged samples: the cost stays above 1.25 from 4.4 s
+// to 6.1 s (band 0.05 s, 1 decimal); in the first second the cost spikes at 0.12 s, and from the
+// same instant on the relative position stays within 1 mm of its reference (both band 0.005 s).
+inline constexpr double kPlateauCost = 1.25, kPlateauFrom = 4.4, kPlateauTo = 6.1;
+inline constexpr double kPlateauBand = 0.05;
+inline constexpr double kSpikeTime = 0.12, kSpikeBand = 0.005;
+inline constexpr double kReachedWithinMm = 1.0, kReachedTime = 0.12;
+
+// docs/model.md, "Standing posture": the frames in the start posture (fk_demo's table, band
+// 0.0005, printed to 0.001); with docs/pouring.md: the bottle tip starts 102.5 mm to the
+// left of the glass orifice and 155 mm above it (band 0.05 mm, 1 decimal), that is 45 mm lower
+// than the 200 mm the task asks.
+struct StartFrame {
+  const char* name;
+  double position[3], z_axis[3];
+};
+inline constexpr StartFrame kStartFrames[4] = {
+    {"l_hand_ref", {0.297, 0.051, 0.790}, {-0.847, 0.531, 0.0}},
+    {"r_hand_ref", {0.297, -0.051, 0.790}, {-0.847, -0.531, 0.0}},
+    {"bottle_tip", {0.297, 0.051, 1.010}, {0.0, 0.0, 1.0}},
+    {"glass_orifice", {0.297, -0.051, 0.855}, {0.0, 0.0, 1.0}},
+};
+inline constexpr double kStartFrameBand = 0.0005;  // [m] and for the unit axes
+inline constexpr double kStartSidewaysMm = 102.5, kStartAboveMm = 155.0, kStartBandMm = 0.05;
+
 // docs/pouring.md, "Your own intervals": `pouring --cone-deg 30 --xy-mm 20 --z-mm 40`, peak cost
 // (band 0.00005), ratio (0.0005), max |qdd| (band 0.005, printed 22.80) and glass tilt (0.05).
 inline constexpr double kWideConePeak = 0.6467, kWideConeRatio = 0.512;
