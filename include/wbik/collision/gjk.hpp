@@ -16,7 +16,8 @@ namespace wbik::collision {
 
 /// A vertex of a simplex in A - B with the points of A and B it came from (w = a - b).
 struct SupportVertex {
-  Eigen::Vector3d w, a, b;
+  Eigen::Vector3d w = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero(),
+                  b = Eigen::Vector3d::Zero();
 };
 
 /// Up to four vertices of A - B and the barycentric weights of the simplex's closest point to the

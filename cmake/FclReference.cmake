@@ -1,0 +1,13 @@
+# Optional FCL (Flexible Collision Library), used only as a reference in tests and benchmarks.
+if(TARGET wbik_fcl_reference)
+  return()
+endif()
+find_package(fcl QUIET CONFIG)
+if(TARGET fcl)
+  add_library(wbik_fcl_reference INTERFACE)
+  target_link_libraries(wbik_fcl_reference INTERFACE fcl)
+  set(WBIK_HAVE_FCL ON)
+else()
+  set(WBIK_HAVE_FCL OFF)
+endif()
+message(STATUS "wbik: FCL reference (tests, benchmarks): ${WBIK_HAVE_FCL}")
