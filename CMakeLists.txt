@@ -49,6 +49,8 @@ add_library(wbik
   src/model.cpp
   src/model_builder.cpp
   src/urdf_loader.cpp
+  src/collision_model.cpp
+  src/collision_loading.cpp
 )
 add_library(wbik::wbik ALIAS wbik)
 target_include_directories(wbik PUBLIC

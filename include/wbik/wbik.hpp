@@ -1,6 +1,12 @@
 #pragma once
 // Everything in wbik, for users who do not want to pick headers one by one.
 
+#include "wbik/collision/collision_loading.hpp"
+#include "wbik/collision/collision_model.hpp"
+#include "wbik/collision/pair_distance.hpp"
+#include "wbik/collision/pair_search.hpp"
+#include "wbik/collision/shape.hpp"
+#include "wbik/collision_cost.hpp"
 #include "wbik/cost.hpp"
 #include "wbik/data.hpp"
 #include "wbik/errors.hpp"
@@ -26,3 +32,4 @@
 #include "wbik/tasks/relative_position_task.hpp"
 #include "wbik/trajectory.hpp"
 #include "wbik/urdf.hpp"
+#include "wbik/weighted_cost_sum.hpp"
