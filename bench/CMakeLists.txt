@@ -7,6 +7,7 @@ if(NOT benchmark_FOUND)
 endif()
 
 include(${PROJECT_SOURCE_DIR}/cmake/KdlReference.cmake)
+include(${PROJECT_SOURCE_DIR}/cmake/FclReference.cmake)
 
 get_filename_component(WBIK_SHARED_URDF_DIR "${PROJECT_SOURCE_DIR}/../shared/urdf" ABSOLUTE)
 
@@ -23,4 +24,8 @@ target_compile_definitions(wbik_bench PRIVATE
 if(TARGET wbik_kdl_reference)
   target_link_libraries(wbik_bench PRIVATE wbik_kdl_reference)
   target_compile_definitions(wbik_bench PRIVATE WBIK_HAVE_KDL=1)
+endif()
+if(TARGET wbik_fcl_reference)
+  target_link_libraries(wbik_bench PRIVATE wbik_fcl_reference)
+  target_compile_definitions(wbik_bench PRIVATE WBIK_HAVE_FCL=1)
 endif()

@@ -95,5 +95,6 @@ inline void reportCheck(const char* what, double max_difference, double toleranc
 void registerKinematicsBenchmarks();
 void registerPouringBenchmarks();
 void registerScalingBenchmarks();
+void registerCollisionBenchmarks();
 
 }  // namespace wbik_bench

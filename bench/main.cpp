@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   wbik_bench::registerKinematicsBenchmarks();
   wbik_bench::registerPouringBenchmarks();
   wbik_bench::registerScalingBenchmarks();
+  wbik_bench::registerCollisionBenchmarks();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -14,6 +14,7 @@
 #include "wbik/errors.hpp"
 #include "wbik/joint_limit_cost.hpp"
 #include "wbik/kinematics.hpp"
+#include "wbik/random_configuration.hpp"
 #include "wbik/solver.hpp"
 #include "wbik/tasks/position_task.hpp"
 #include "wbik/urdf.hpp"
@@ -255,7 +256,9 @@ TEST(CollisionCost, KeepsTheArmOutOfAnObstacleThroughTheNullSpace) {
   const double with = run(&cost);
   std::printf("least distance over the sweep: %.4f m without the cost, %.4f m with it\n", without,
               with);
-  EXPECT_GT(with, without + 0.01);
+  // The figures in docs/collision.md.
+  EXPECT_NEAR(without, -0.078, 2e-3);
+  EXPECT_NEAR(with, -0.018, 2e-3);
 }
 
 TEST(CollisionLoading, UrdfPrimitivesMeshesAndSrdfExclusions) {
@@ -315,8 +318,23 @@ TEST(CollisionLoading, UnitreeH1Primitives) {
   const CollisionModel c = wbik::collision::loadUrdfCollisionFile(model, path);
   EXPECT_EQ(c.shapes().size(), 23u);  // the file's 23 <collision> primitives
   EXPECT_TRUE(c.skippedGeometry().empty());
-  EXPECT_GT(c.pairs().size(), 100u);
+  EXPECT_EQ(c.pairs().size(), 219u);
+  EXPECT_EQ(c.linksWithoutShapes(), (std::vector<std::string>{"imu_link", "logo_link"}));
   std::printf("unitree_h1: %s\n", c.summary().c_str());
+  // The broad phase leaves few narrow-phase distances (docs/collision.md: about 5 of 219) and
+  // finds the brute-force closest pair.
+  wbik::Data data(model);
+  std::mt19937 rng(5);
+  long checked = 0;
+  for (int k = 0; k < 64; ++k) {
+    wbik::forwardKinematics(model, data, wbik::randomConfiguration(model, rng));
+    const auto fast = wbik::collision::closestPair(c, data.frame_pose);
+    const auto brute = wbik::collision::closestPair(c, data.frame_pose, false);
+    EXPECT_EQ(fast.pair, brute.pair);
+    EXPECT_EQ(fast.result.distance, brute.result.distance);
+    checked += fast.checked;
+  }
+  EXPECT_LT(checked / 64.0, 10.0);
 }
 
 }  // namespace

@@ -100,6 +100,9 @@ TEST(PairDistance, ClosedFormCases) {
   r = distance(Shape::cylinder(0.3, 1.0), I, Shape::cylinder(0.3, 1.0), I);
   expectConsistent(r);
   EXPECT_NEAR(r.distance, -0.6, 1e-6);
+  // Coaxial: the deepest direction is a whole circle and EPA stops at its capacity, saying so.
+  EXPECT_GT(r.error_bound, 1e-9);
+  EXPECT_LT(r.error_bound, 1e-3);
   // Box face to face, touching, and a sphere on a box corner.
   EXPECT_NEAR(distance(Shape::box({1, 1, 1}), I, Shape::box({1, 1, 1}), at(1, 0.3, 0)).distance,
               0.0, 1e-9);
@@ -150,7 +153,7 @@ TEST(PairDistance, MatchesTheSupportFunctionReferenceOnRandomPoses) {
         // The normal's support sum is exact and >= the minimum: the result must not beat it by
         // more than its stated bound, nor be beaten by the reference.
         EXPECT_NEAR(r.distance, along_normal, r.error_bound + 1e-9);
-        EXPECT_NEAR(r.distance, reference, 1e-6)
+        EXPECT_NEAR(r.distance, reference, 1e-8)
             << shapeTypeName(ta) << "/" << shapeTypeName(tb) << " pose " << k;
         EXPECT_LE(r.error_bound, 1e-9);
         worst = std::max(worst, std::abs(r.distance - reference));
