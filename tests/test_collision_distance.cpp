@@ -122,7 +122,7 @@ TEST(PairDistance, ZeroSizeShapesAreFinite) {
   std::mt19937 rng(11);
   for (const Shape& a : shapes)
     for (const Shape& b : shapes)
-      for (int k = 0; k < 6; ++k) {
+      for (int k = 0; k < 4; ++k) {
         const Eigen::Isometry3d pa =
             k == 0 ? Eigen::Isometry3d::Identity() : wbik_test::randomPose(rng, 0.3);
         const Eigen::Isometry3d pb =

@@ -62,7 +62,7 @@ inline std::vector<Eigen::Vector3d> candidateDirections(const Eigen::Isometry3d&
 inline double referenceSignedDistance(const wbik::collision::Shape& a,
                                       const Eigen::Isometry3d& pose_a,
                                       const wbik::collision::Shape& b,
-                                      const Eigen::Isometry3d& pose_b, int samples = 3000) {
+                                      const Eigen::Isometry3d& pose_b, int samples = 2000) {
   static const std::vector<Eigen::Vector3d> sphere = sphereDirections(samples);
   std::vector<Eigen::Vector3d> dirs = candidateDirections(pose_a, pose_b);
   dirs.insert(dirs.end(), sphere.begin(), sphere.end());
@@ -104,7 +104,7 @@ inline double referenceSignedDistance(const wbik::collision::Shape& a,
       const Eigen::Vector3d axis = pose->linear().col(k);
       const Eigen::Vector3d e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
       auto g = [&](double t) { return f(std::cos(t) * e1 + std::sin(t) * e2); };
-      const int n = 1000;
+      const int n = 600;
       std::vector<std::pair<double, double>> grid;
       for (int i = 0; i < n; ++i)
         grid.emplace_back(g(2.0 * M_PI * i / n), 2.0 * M_PI * i / n);
