@@ -58,11 +58,12 @@ int CollisionModel::addObstacle(const std::string& name, const Shape& shape,
   return static_cast<int>(shapes_.size()) - 1;
 }
 
-void CollisionModel::setObstaclePose(int shape, const Eigen::Isometry3d& pose) {
+bool CollisionModel::setObstaclePose(int shape, const Eigen::Isometry3d& pose) {
   if (shape < 0 || shape >= static_cast<int>(shapes_.size()) ||
-      shapes_[static_cast<std::size_t>(shape)].frame >= 0)
-    return;  // not an obstacle: nothing to move (the hot path does not throw)
+      shapes_[static_cast<std::size_t>(shape)].frame >= 0 || !pose.matrix().allFinite())
+    return false;
   shapes_[static_cast<std::size_t>(shape)].placement = pose;
+  return true;
 }
 
 void CollisionModel::excludeFramePair(std::string_view frame_a, std::string_view frame_b) {

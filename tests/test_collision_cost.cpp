@@ -216,7 +216,8 @@ TEST(CollisionCost, ValueGradientAndMovingObstaclesDoNotAllocate) {
   wbik_test::AllocationScope scope;
   for (int k = 0; k < 50; ++k) {
     q[1] = -1.5 + 0.06 * k;
-    cost.setObstaclePose(ball, Eigen::Isometry3d(Eigen::Translation3d(0.3 + 0.004 * k, 0.2, 0.0)));
+    ASSERT_TRUE(cost.setObstaclePose(
+        ball, Eigen::Isometry3d(Eigen::Translation3d(0.3 + 0.004 * k, 0.2, 0.0))));
     wbik::forwardKinematics(model, data, q);
     total += cost.value(model, data, q);
     cost.gradient(model, data, q, g);
@@ -224,6 +225,17 @@ TEST(CollisionCost, ValueGradientAndMovingObstaclesDoNotAllocate) {
   }
   EXPECT_EQ(scope.count(), 0);
   EXPECT_TRUE(std::isfinite(total));
+  // Not an obstacle, out of range, or not finite: refused, nothing moves.
+  const Eigen::Isometry3d before =
+      cost.collisionModel().shapes()[static_cast<std::size_t>(ball)].placement;
+  EXPECT_FALSE(cost.setObstaclePose(0, Eigen::Isometry3d::Identity()));
+  EXPECT_FALSE(cost.setObstaclePose(1000, Eigen::Isometry3d::Identity()));
+  EXPECT_FALSE(
+      cost.setObstaclePose(ball, Eigen::Isometry3d(Eigen::Translation3d(std::nan(""), 0.0, 0.0))));
+  EXPECT_TRUE(
+      cost.collisionModel().shapes()[static_cast<std::size_t>(ball)].placement.isApprox(before));
+  EXPECT_TRUE(cost.collisionModel().shapes()[0].placement.isApprox(
+      armCollision(model, 6).shapes()[0].placement));
 }
 
 // A position task holds the tip while the elbow would pass through a ball: in the null space the

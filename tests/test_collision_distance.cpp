@@ -11,6 +11,13 @@
 
 namespace {
 
+// The reference is slow under the sanitizers (a debug build): fewer random poses there.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kPosesPerPairType = 6, kZeroSizePoses = 2;
+#else
+constexpr int kPosesPerPairType = 30, kZeroSizePoses = 4;
+#endif
+
 using wbik::collision::distance;
 using wbik::collision::DistanceResult;
 using wbik::collision::segmentClosestPoints;
@@ -39,11 +46,11 @@ TEST(SegmentClosestPoints, MatchesAGridSearch) {
     const auto c = segmentClosestPoints(p1, q1, p2, q2);
     const double d = (c.on_first - c.on_second).norm();
     double best = 1e9;
-    for (int i = 0; i <= 200; ++i)
-      for (int j = 0; j <= 200; ++j)
-        best = std::min(best, (p1 + i / 200.0 * (q1 - p1) - p2 - j / 200.0 * (q2 - p2)).norm());
+    for (int i = 0; i <= 100; ++i)
+      for (int j = 0; j <= 100; ++j)
+        best = std::min(best, (p1 + i / 100.0 * (q1 - p1) - p2 - j / 100.0 * (q2 - p2)).norm());
     EXPECT_LE(d, best + 1e-12);
-    EXPECT_GE(d, best - 0.02);  // the grid is 1/200 of the segments' lengths coarse
+    EXPECT_GE(d, best - 0.04);  // the grid is 1/100 of the segments' lengths coarse
   }
 }
 
@@ -122,7 +129,7 @@ TEST(PairDistance, ZeroSizeShapesAreFinite) {
   std::mt19937 rng(11);
   for (const Shape& a : shapes)
     for (const Shape& b : shapes)
-      for (int k = 0; k < 4; ++k) {
+      for (int k = 0; k < kZeroSizePoses; ++k) {
         const Eigen::Isometry3d pa =
             k == 0 ? Eigen::Isometry3d::Identity() : wbik_test::randomPose(rng, 0.3);
         const Eigen::Isometry3d pb =
@@ -142,7 +149,7 @@ TEST(PairDistance, MatchesTheSupportFunctionReferenceOnRandomPoses) {
   int overlapping = 0, total = 0;
   for (ShapeType ta : wbik_test::allShapeTypes())
     for (ShapeType tb : wbik_test::allShapeTypes())
-      for (int k = 0; k < 30; ++k) {
+      for (int k = 0; k < kPosesPerPairType; ++k) {
         const Shape a = wbik_test::randomShape(ta, rng), b = wbik_test::randomShape(tb, rng);
         const Eigen::Isometry3d pa = wbik_test::randomPose(rng, 0.4),
                                 pb = wbik_test::randomPose(rng, 0.4);

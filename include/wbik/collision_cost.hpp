@@ -36,9 +36,10 @@ class CollisionCost : public Cost {
   }
 
   const collision::CollisionModel& collisionModel() const { return collision_; }
-  /// Moves an obstacle between steps (no allocation).
-  void setObstaclePose(int shape, const Eigen::Isometry3d& pose) {
-    collision_.setObstaclePose(shape, pose);
+  /// Moves an obstacle between steps (no allocation); false, and nothing changed, if `shape` is
+  /// not an obstacle or `pose` is not finite.
+  bool setObstaclePose(int shape, const Eigen::Isometry3d& pose) {
+    return collision_.setObstaclePose(shape, pose);
   }
   double safetyDistance() const { return safety_; }
   double weight() const { return weight_; }

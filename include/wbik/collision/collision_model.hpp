@@ -58,7 +58,8 @@ class CollisionModel {
   /// A world obstacle at `pose`; checked against every robot shape. Returns its index.
   int addObstacle(const std::string& name, const Shape& shape, const Eigen::Isometry3d& pose);
   /// Moves obstacle `shape` (an index returned by addObstacle). No allocation; for the hot loop.
-  void setObstaclePose(int shape, const Eigen::Isometry3d& pose);
+  /// Returns false, and changes nothing, if `shape` is not an obstacle or `pose` is not finite.
+  bool setObstaclePose(int shape, const Eigen::Isometry3d& pose);
 
   /// Leaves out every pair between the shapes of two frames (e.g. from an SRDF file).
   void excludeFramePair(std::string_view frame_a, std::string_view frame_b);

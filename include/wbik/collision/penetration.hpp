@@ -249,7 +249,10 @@ inline PenetrationResult penetration(const PlacedShape& a, const PlacedShape& b,
     best_face = -1;
   }
   if (best_face < 0 || !(upper < std::numeric_limits<double>::infinity())) {
+    // No face with an area to search from (not met in the tests): depth 0 with a bound that
+    // covers any depth the two cores can have.
     result.converged = false;
+    result.gap = 2.0 * scale;
     return result;
   }
   result.depth = std::max(upper, 0.0);
