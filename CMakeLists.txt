@@ -4,6 +4,8 @@ project(wbik VERSION 0.3.0 DESCRIPTION "Whole-body inverse kinematics with task 
 
 option(WBIK_BUILD_TESTS "Build the unit tests" ${PROJECT_IS_TOP_LEVEL})
 option(WBIK_BUILD_EXAMPLES "Build the examples (fk_demo, pouring)" ${PROJECT_IS_TOP_LEVEL})
+option(WBIK_BUILD_TOOLS "Build and install wbik-info when CLI11 and nlohmann-json are found"
+       ${PROJECT_IS_TOP_LEVEL})
 option(WBIK_BUILD_BENCHMARKS "Build bench/wbik_bench when Google Benchmark is found"
        ${PROJECT_IS_TOP_LEVEL})
 option(WBIK_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
@@ -27,6 +29,10 @@ include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
+# Optional: the command lines of wbik-info and the examples (CLI11) and wbik-info's JSON output
+# (nlohmann-json). Debian: libcli11-dev, nlohmann-json3-dev (scripts/install-deps.sh).
+find_package(CLI11 CONFIG QUIET)
+find_package(nlohmann_json 3 CONFIG QUIET)
 
 # Flags every wbik target gets: the warning set of the project, sanitizers, opt-in native code.
 add_library(wbik_build_flags INTERFACE)
@@ -90,6 +96,9 @@ if(WBIK_PYTHON_ENABLED)
       CACHE STRING "Where the Python module is installed, relative to the install prefix")
 endif()
 
+if(WBIK_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
 if(WBIK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

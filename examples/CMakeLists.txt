@@ -3,6 +3,17 @@
 add_executable(fk_demo fk_demo.cpp)
 target_link_libraries(fk_demo PRIVATE wbik::wbik wbik_build_flags)
 target_compile_definitions(fk_demo PRIVATE WBIK_MODELS_DIR="${WBIK_MODELS_DIR}")
+if(WBIK_BUILD_TESTS)
+  # Any URDF, not only the ASIMO-like one: every frame's pose at the zero points.
+  add_test(NAME fk_demo_asimo21 COMMAND fk_demo)
+  set_tests_properties(fk_demo_asimo21 PROPERTIES LABELS example
+                       PASS_REGULAR_EXPRESSION "bottle tip relative to the glass orifice")
+  if(EXISTS "${WBIK_SHARED_URDF_DIR}/panda.urdf")
+    add_test(NAME fk_demo_panda COMMAND fk_demo "${WBIK_SHARED_URDF_DIR}/panda.urdf")
+    set_tests_properties(fk_demo_panda PROPERTIES LABELS example
+                         PASS_REGULAR_EXPRESSION "panda_hand_tcp +position \\[m\\] \\( *0\\.612")
+  endif()
+endif()
 
 add_executable(pouring pouring.cpp)
 target_link_libraries(pouring PRIVATE wbik::wbik wbik_build_flags)

@@ -1,6 +1,7 @@
 // fk_demo: loads the 21-DoF ASIMO-like model, puts it in its natural standing posture (the bottle
 // in the left hand and the glass in the right, both upright in front of the body; docs/model.md)
-// and prints the world pose of the hands, the bottle tip and the glass orifice.
+// and prints the world pose of the hands, the bottle tip and the glass orifice. Any other URDF:
+// the world pose of every frame at the model's zero points (the middle of each joint's range).
 //
 //   fk_demo [model.urdf]      (default: asimo21.urdf in the bundled models directory)
 
@@ -36,7 +37,8 @@ constexpr std::pair<const char*, double> kStandingPosture[] = {
 
 void printUsage(std::ostream& out) {
   out << "usage: fk_demo [model.urdf]\n"
-         "  Forward kinematics of the ASIMO-like model in its standing posture.\n"
+         "  Forward kinematics of the ASIMO-like model in its standing posture; of any other\n"
+         "  model, every frame's world pose at the zero points (mid-range).\n"
          "  Default model: "
       << WBIK_MODELS_DIR << "/asimo21.urdf\n";
 }
@@ -56,11 +58,11 @@ double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
-void printPose(const std::string& name, const Eigen::Isometry3d& pose) {
+void printPose(const std::string& name, const Eigen::Isometry3d& pose, int width = 14) {
   const Eigen::Vector3d p = pose.translation().unaryExpr(&tidy);
   const Eigen::Vector3d rpy = (rollPitchYaw(pose.linear()) * kDeg).unaryExpr(&tidy);
   const Eigen::Vector3d z = pose.linear().col(2).unaryExpr(&tidy);
-  std::cout << "  " << std::left << std::setw(14) << name << std::right << std::fixed
+  std::cout << "  " << std::left << std::setw(width) << name << std::right << std::fixed
             << std::setprecision(3) << "position [m] (" << std::setw(6) << p.x() << ", "
             << std::setw(6) << p.y() << ", " << std::setw(6) << p.z() << ")   rpy [deg] ("
             << std::setprecision(1) << std::setw(6) << rpy.x() << ", " << std::setw(6) << rpy.y()
@@ -88,20 +90,32 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  // The names the demo needs; another URDF may lack them.
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.nq());
-  std::size_t l_hand = 0, r_hand = 0, bottle = 0, glass = 0;
-  try {
-    for (const auto& [dof, value] : kStandingPosture)
-      q[model.dofIndex(dof)] = value;
-    l_hand = static_cast<std::size_t>(model.frameIndex("l_hand_ref"));
-    r_hand = static_cast<std::size_t>(model.frameIndex("r_hand_ref"));
-    bottle = static_cast<std::size_t>(model.frameIndex("bottle_tip"));
-    glass = static_cast<std::size_t>(model.frameIndex("glass_orifice"));
-  } catch (const wbik::ModelError& e) {
-    std::cerr << "fk_demo: " << path << " is not an asimo21-like model: " << e.what() << '\n';
-    return 1;
+  // The ASIMO demo needs these names; any other model gets every frame at its zero points.
+  bool asimo_like = model.hasFrame("l_hand_ref") && model.hasFrame("r_hand_ref") &&
+                    model.hasFrame("bottle_tip") && model.hasFrame("glass_orifice");
+  for (const auto& posture : kStandingPosture)
+    asimo_like = asimo_like && model.hasDof(posture.first);
+  if (!asimo_like) {
+    wbik::Data data(model);
+    wbik::forwardKinematics(model, data, model.zeroPoints());
+    std::cout << "model " << model.spec().name << " (" << path << "): " << model.nq() << " DoF, "
+              << model.numFrames() << " frames, " << std::fixed << std::setprecision(1)
+              << model.totalMass() << " kg\n"
+              << "world poses at the zero points (wbik-info lists joints, limits and masses):\n";
+    int width = 14;
+    for (const wbik::Frame& frame : model.frames())
+      width = std::max(width, static_cast<int>(frame.name.size()) + 1);
+    for (int f = 0; f < model.numFrames(); ++f)
+      printPose(model.frame(f).name, data.frame_pose[static_cast<std::size_t>(f)], width);
+    return 0;
   }
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.nq());
+  for (const auto& [dof, value] : kStandingPosture)
+    q[model.dofIndex(dof)] = value;
+  const std::size_t l_hand = static_cast<std::size_t>(model.frameIndex("l_hand_ref"));
+  const std::size_t r_hand = static_cast<std::size_t>(model.frameIndex("r_hand_ref"));
+  const std::size_t bottle = static_cast<std::size_t>(model.frameIndex("bottle_tip"));
+  const std::size_t glass = static_cast<std::size_t>(model.frameIndex("glass_orifice"));
 
   wbik::Data data(model);
   wbik::forwardKinematics(model, data, q);

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs wbik's build and test dependencies from Debian's packages (Debian 12 "bookworm"):
-# compiler, CMake, Eigen, urdfdom, GoogleTest, Google Benchmark, as references in tests and
-# benchmarks KDL and FCL, and for the Python module and its tests pybind11, the Python headers,
-# numpy, pytest, dask.distributed and matplotlib (for /usr/bin/python3).
+# compiler, CMake, Eigen, urdfdom, GoogleTest, Google Benchmark, CLI11 and nlohmann-json (for
+# wbik-info and the examples' command lines), as references in tests and benchmarks KDL and FCL,
+# and for the Python module and its tests pybind11, the Python headers, numpy, pytest,
+# dask.distributed and matplotlib (for /usr/bin/python3).
 # Non-interactive and idempotent: packages already present are left as they are. Runs as root
 # (a fresh machine has no sudo) or through sudo.
 #
@@ -14,6 +15,7 @@ packages=(
   build-essential cmake git pkg-config
   libeigen3-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libcli11-dev nlohmann-json3-dev
   liborocos-kdl-dev libkdl-parser-dev libfcl-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-distributed python3-matplotlib
 )
@@ -21,7 +23,7 @@ for arg in "$@"; do
   case "$arg" in
     --with-plots) packages+=(python3-matplotlib python3-numpy) ;;
     -h | --help)
-      sed -n '2,10s/^# \{0,1\}//p' "$0"
+      sed -n '2,11s/^# \{0,1\}//p' "$0"
       exit 0
       ;;
     *)

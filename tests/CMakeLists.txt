@@ -5,7 +5,10 @@ include(${PROJECT_SOURCE_DIR}/cmake/KdlReference.cmake)
 include(${PROJECT_SOURCE_DIR}/cmake/FclReference.cmake)
 
 # Where the tests find the project's models and, when present, the shared corpus of real URDFs.
-get_filename_component(WBIK_SHARED_URDF_DIR "${PROJECT_SOURCE_DIR}/../shared/urdf" ABSOLUTE)
+# The corpus sits beside the clone; -DWBIK_SHARED_URDF_DIR=... points elsewhere (a worktree).
+get_filename_component(wbik_default_shared_urdf "${PROJECT_SOURCE_DIR}/../shared/urdf" ABSOLUTE)
+set(WBIK_SHARED_URDF_DIR "${wbik_default_shared_urdf}" CACHE PATH
+    "The shared corpus of real robots' URDFs; tests that need it skip when it is absent")
 
 # One test binary per test file: tests/test_<name>.cpp.
 file(GLOB WBIK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
@@ -53,3 +56,15 @@ add_test(NAME install_and_consume
     ${wbik_install_python_args}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
 set_tests_properties(install_and_consume PROPERTIES LABELS packaging TIMEOUT 600)
+
+# wbik-info (built when CLI11 and nlohmann-json are found): run on the bundled and shared models.
+if(TARGET wbik-info)
+  add_executable(test_wbik_info tools/test_wbik_info.cpp)
+  target_link_libraries(test_wbik_info PRIVATE wbik::wbik GTest::gtest GTest::gtest_main
+                        nlohmann_json::nlohmann_json wbik_build_flags)
+  target_compile_definitions(test_wbik_info PRIVATE
+    WBIK_MODELS_DIR="${WBIK_MODELS_DIR}" WBIK_SHARED_URDF_DIR="${WBIK_SHARED_URDF_DIR}"
+    WBIK_INFO_PATH="$<TARGET_FILE:wbik-info>")
+  add_dependencies(test_wbik_info wbik-info)
+  gtest_discover_tests(test_wbik_info DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
+endif()
