@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "wbik/data.hpp"
@@ -12,6 +13,13 @@
 #include "wbik/model.hpp"
 
 namespace wbik {
+
+/// A frame argument of a task: "" is the world, anything else a frame of the model by name
+/// (unknown names throw ModelError). The world is the root link's frame, frame 0, which forward
+/// kinematics keeps at the identity and which no joint moves.
+inline int frameOrWorld(const Model& model, std::string_view name) {
+  return name.empty() ? 0 : model.frameIndex(name);
+}
 
 class Task {
  public:
