@@ -146,7 +146,7 @@ inline Attitude1DTask::Attitude1DTask(const Model& model, std::string_view frame
                                       const FrameAxis& reference_direction,
                                       const Attitude1DOptions& options)
     : VectorTask(makeName(frame, reference_direction), 2, 1),
-      frame_(model.frameIndex(frame)),
+      frame_(frameOrWorld(model, frame)),
       body_axis_(attitude_detail::unitOrThrow(body_axis, "task '" + name() + "': the body axis")),
       reference_direction_(attitude_detail::resolve(
           model, reference_direction, "task '" + name() + "': the reference direction")),
@@ -155,6 +155,10 @@ inline Attitude1DTask::Attitude1DTask(const Model& model, std::string_view frame
   if (reference_direction_.frame >= 0)
     reference_path_ = JointPath(model, reference_direction_.frame);
   const std::string prefix = "task '" + name() + "': ";
+  if (frame.empty())
+    throw std::invalid_argument(prefix +
+                                "the world's axes do not move; name the frame whose "
+                                "axis is controlled");
   if (reference_direction_.frame == frame_)
     throw std::invalid_argument(prefix +
                                 "a reference direction attached to the task frame is constant");

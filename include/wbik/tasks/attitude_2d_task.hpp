@@ -86,10 +86,13 @@ inline Attitude2DTask::Attitude2DTask(const Model& model, std::string_view frame
                                       const Eigen::Vector3d& body_axis,
                                       const Attitude2DOptions& options)
     : AxisTask("attitude_2d(" + std::string(frame) + ")"),
-      frame_(model.frameIndex(frame)),
+      frame_(frameOrWorld(model, frame)),
       body_axis_(attitude_detail::unitOrThrow(body_axis, "task '" + name() + "': the body axis")),
       options_(options),
       path_(model, frame_) {
+  if (frame.empty())
+    throw std::invalid_argument("task '" + name() + "': the world's axes do not move; name the " +
+                                "frame whose axis is controlled");
   if (!(options.singular_angle >= 0.0 && options.singular_angle <= 0.1))
     throw std::invalid_argument("task '" + name() + "': singular_angle must be in [0, 0.1] rad");
   singular_sine_ = std::sin(options.singular_angle);

@@ -19,7 +19,9 @@ namespace wbik {
 /// exp([e]x) R = R_cmd, in the same coordinates: driving J qdot = k e makes R converge to R_cmd.
 class OrientationTask : public Task {
  public:
-  /// Unknown names throw ModelError; a frame expressed in itself throws std::invalid_argument.
+  /// `frame` "" is the world (its orientation seen from a moving `expressed_in`). Unknown names
+  /// throw ModelError; a frame expressed in itself or the world in the world throws
+  /// std::invalid_argument.
   /// The reference starts as the identity.
   OrientationTask(const Model& model, std::string_view frame, std::string_view expressed_in = "");
 
@@ -53,7 +55,7 @@ class OrientationTask : public Task {
 
  private:
   static std::string makeName(std::string_view frame, std::string_view expressed_in) {
-    std::string name = "orientation(" + std::string(frame);
+    std::string name = "orientation(" + std::string(frame.empty() ? "world" : frame);
     if (!expressed_in.empty()) name += " in " + std::string(expressed_in);
     return name + ")";
   }
@@ -69,11 +71,11 @@ class OrientationTask : public Task {
 inline OrientationTask::OrientationTask(const Model& model, std::string_view frame,
                                         std::string_view expressed_in)
     : Task(makeName(frame, expressed_in), 3),
-      frame_(model.frameIndex(frame)),
+      frame_(frameOrWorld(model, frame)),
       reference_frame_(expressed_in.empty() ? -1 : model.frameIndex(expressed_in)),
       rotation_jacobian_(Eigen::Matrix3Xd::Zero(3, model.nv())),
       reference_rotation_jacobian_(Eigen::Matrix3Xd::Zero(3, model.nv())) {
-  if (reference_frame_ == frame_)
+  if (reference_frame_ == frame_ || (frame.empty() && expressed_in.empty()))
     throw std::invalid_argument("task '" + name() +
                                 "': a frame's orientation in itself is constant");
 }

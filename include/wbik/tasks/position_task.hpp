@@ -19,10 +19,11 @@ namespace wbik {
 /// The command is a position of the same size; error() is x_cmd - x.
 class PositionTask : public VectorTask {
  public:
-  /// `frame`: the frame carrying the point; `point_in_frame`: the point in that frame's
-  /// coordinates; `expressed_in`: the frame whose coordinates x is measured in ("" = world).
-  /// Unknown names throw ModelError; a frame expressed in itself (a constant) or a non-finite
-  /// point throws std::invalid_argument.
+  /// `frame`: the frame carrying the point ("" = world: a fixed point, seen from a moving
+  /// `expressed_in`); `point_in_frame`: the point in that frame's coordinates; `expressed_in`:
+  /// the frame whose coordinates x is measured in ("" = world). Unknown names throw ModelError;
+  /// a frame expressed in itself or the world in the world (constants) or a non-finite point
+  /// throws std::invalid_argument.
   PositionTask(const Model& model, std::string_view frame,
                const Eigen::Vector3d& point_in_frame = Eigen::Vector3d::Zero(),
                std::string_view expressed_in = "", Axes axes = Axes());
@@ -44,7 +45,7 @@ class PositionTask : public VectorTask {
 
  private:
   static std::string makeName(std::string_view frame, std::string_view expressed_in, Axes axes) {
-    std::string name = "position(" + std::string(frame);
+    std::string name = "position(" + std::string(frame.empty() ? "world" : frame);
     if (!expressed_in.empty()) name += " in " + std::string(expressed_in);
     if (axes != Axes::all()) name += ", " + axes.toString();
     return name + ")";
@@ -62,7 +63,7 @@ inline PositionTask::PositionTask(const Model& model, std::string_view frame,
                                   const Eigen::Vector3d& point_in_frame,
                                   std::string_view expressed_in, Axes axes)
     : VectorTask(makeName(frame, expressed_in, axes), axes.count(), axes.count()),
-      frame_(model.frameIndex(frame)),
+      frame_(frameOrWorld(model, frame)),
       reference_frame_(expressed_in.empty() ? -1 : model.frameIndex(expressed_in)),
       point_(point_in_frame),
       axes_(axes),
@@ -70,7 +71,7 @@ inline PositionTask::PositionTask(const Model& model, std::string_view frame,
       point_jacobian_(3, model.nv()) {
   if (!point_in_frame.allFinite())
     throw std::invalid_argument("task '" + name() + "': the point must be finite");
-  if (reference_frame_ == frame_)
+  if (reference_frame_ == frame_ || (frame.empty() && expressed_in.empty()))
     throw std::invalid_argument("task '" + name() +
                                 "': a point expressed in its own frame is constant");
   point_jacobian_.setZero();

@@ -21,7 +21,8 @@ class RelativePositionTask : public VectorTask {
  public:
   /// Point `point_b` on `frame_b` minus point `point_g` on `frame_g` (points in their frames'
   /// coordinates), projected into `projected_in` ("" = world; either effector or any other
-  /// frame). Unknown names throw ModelError; non-finite points throw std::invalid_argument.
+  /// frame). Either point frame may be "" (the world: a fixed point). Unknown names throw
+  /// ModelError; non-finite points, or two world points, throw std::invalid_argument.
   RelativePositionTask(const Model& model, std::string_view frame_b, const Eigen::Vector3d& point_b,
                        std::string_view frame_g, const Eigen::Vector3d& point_g,
                        std::string_view projected_in = "", Axes axes = Axes());
@@ -51,7 +52,8 @@ class RelativePositionTask : public VectorTask {
  private:
   static std::string makeName(std::string_view frame_b, std::string_view frame_g,
                               std::string_view projected_in, Axes axes) {
-    std::string name = "relative_position(" + std::string(frame_b) + " - " + std::string(frame_g);
+    auto label = [](std::string_view f) { return std::string(f.empty() ? "world" : f); };
+    std::string name = "relative_position(" + label(frame_b) + " - " + label(frame_g);
     if (!projected_in.empty()) name += " in " + std::string(projected_in);
     if (axes != Axes::all()) name += ", " + axes.toString();
     return name + ")";
@@ -73,8 +75,8 @@ inline RelativePositionTask::RelativePositionTask(const Model& model, std::strin
                                                   const Eigen::Vector3d& point_g,
                                                   std::string_view projected_in, Axes axes)
     : VectorTask(makeName(frame_b, frame_g, projected_in, axes), axes.count(), axes.count()),
-      frame_b_(model.frameIndex(frame_b)),
-      frame_g_(model.frameIndex(frame_g)),
+      frame_b_(frameOrWorld(model, frame_b)),
+      frame_g_(frameOrWorld(model, frame_g)),
       projection_frame_(projected_in.empty() ? -1 : model.frameIndex(projected_in)),
       point_b_(point_b),
       point_g_(point_g),
@@ -85,6 +87,10 @@ inline RelativePositionTask::RelativePositionTask(const Model& model, std::strin
       projection_rotation_(Eigen::Matrix3Xd::Zero(3, model.nv())) {
   if (!point_b.allFinite() || !point_g.allFinite())
     throw std::invalid_argument("task '" + name() + "': the points must be finite");
+  if (frame_b.empty() && frame_g.empty())
+    throw std::invalid_argument("task '" + name() +
+                                "': two world points have a constant "
+                                "difference");
 }
 
 inline void RelativePositionTask::update(const Model& model, const Data& data,
