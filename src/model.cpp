@@ -1,6 +1,7 @@
 #include "wbik/model.hpp"
 
 #include <algorithm>
+#include <sstream>
 
 #include "wbik/errors.hpp"
 
@@ -46,8 +47,19 @@ int Model::frameIndex(std::string_view name) const {
 
 int Model::dofIndex(std::string_view name) const {
   const int i = findIndex(dof_names_, name);
-  if (i < 0) throw ModelError(unknownNameMessage("joint coordinate", name, dof_names_));
-  return i;
+  if (i >= 0) return i;
+  // A mimic joint is an elementary joint whose coordinate is its leader's.
+  const int j = findIndex(joint_names_, name);
+  if (j >= 0) {
+    const std::size_t u = static_cast<std::size_t>(j);
+    const std::string& leader = dof_names_[static_cast<std::size_t>(joint_dofs_[u])];
+    std::ostringstream coupling;
+    coupling << mimic_multipliers_[u] << " * " << leader << " + " << mimic_offsets_[u];
+    throw ModelError("joint '" + std::string(name) + "' is a mimic of '" + leader + "' (" +
+                     std::string(name) + " = " + coupling.str() +
+                     ") and has no coordinate of its own; name its leader '" + leader + "'");
+  }
+  throw ModelError(unknownNameMessage("joint coordinate", name, dof_names_));
 }
 
 int Model::jointIndex(std::string_view name) const {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <limits>
 #include <numeric>
 
 namespace wbik {
@@ -24,13 +25,25 @@ std::size_t editDistance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
+std::string lowerCase(std::string_view s) {
+  std::string out(s);
+  for (char& c : out)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
 }  // namespace
 
 std::vector<std::string> nearestNames(std::string_view name,
                                       const std::vector<std::string>& candidates,
                                       std::size_t max_count) {
+  return nearestNames(name, candidates, max_count, std::max<std::size_t>(2, (name.size() + 1) / 2));
+}
+
+std::vector<std::string> nearestNames(std::string_view name,
+                                      const std::vector<std::string>& candidates,
+                                      std::size_t max_count, std::size_t tolerance) {
   std::vector<std::pair<std::size_t, const std::string*>> scored;
-  const std::size_t tolerance = std::max<std::size_t>(2, (name.size() + 1) / 2);
   for (const std::string& candidate : candidates) {
     const std::size_t d = editDistance(name, candidate);
     if (d <= tolerance) scored.emplace_back(d, &candidate);
@@ -45,24 +58,42 @@ std::vector<std::string> nearestNames(std::string_view name,
 
 std::string unknownNameMessage(std::string_view kind, std::string_view name,
                                const std::vector<std::string>& candidates) {
+  constexpr std::size_t kListed = 8;
   std::string message = "unknown " + std::string(kind) + " '" + std::string(name) + "'";
-  const std::vector<std::string> near = nearestNames(name, candidates);
   auto list = [](const std::vector<std::string>& names) {
     std::string text;
     for (std::size_t i = 0; i < names.size(); ++i)
       text += (i ? ", '" : "'") + names[i] + "'";
     return text;
   };
-  if (!near.empty()) {
-    message += "; did you mean " + list(near) + "?";
-  } else if (candidates.empty()) {
-    message += "; the model has none";
-  } else if (candidates.size() <= 8) {
-    message += "; known: " + list(candidates);
-  } else {
-    message += " (the model has " + std::to_string(candidates.size()) + ")";
-  }
-  return message;
+  if (candidates.empty()) return message + "; the model has none";
+
+  // Close in spelling first, then names that contain the given one or are contained in it
+  // ("hand" -> "panda_hand"), each group by edit distance.
+  std::vector<std::string> near = nearestNames(name, candidates, kListed);
+  const std::string lowered = lowerCase(name);
+  std::vector<std::pair<std::size_t, const std::string*>> containing;
+  if (!lowered.empty())
+    for (const std::string& candidate : candidates) {
+      const std::string c = lowerCase(candidate);
+      const bool related =
+          c.find(lowered) != std::string::npos || lowered.find(c) != std::string::npos;
+      if (related && std::find(near.begin(), near.end(), candidate) == near.end())
+        containing.emplace_back(editDistance(name, candidate), &candidate);
+    }
+  std::stable_sort(containing.begin(), containing.end(),
+                   [](const auto& l, const auto& r) { return l.first < r.first; });
+  for (std::size_t i = 0; i < containing.size() && near.size() < kListed; ++i)
+    near.push_back(*containing[i].second);
+  if (!near.empty()) return message + "; did you mean " + list(near) + "?";
+  if (candidates.size() <= kListed) return message + "; known: " + list(candidates);
+
+  // Nothing close: the model's names nearest in edit distance, so that the message still shows
+  // what the names look like.
+  const std::vector<std::string> closest =
+      nearestNames(name, candidates, kListed, std::numeric_limits<std::size_t>::max());
+  return message + " (the model has " + std::to_string(candidates.size()) +
+         "; the closest: " + list(closest) + ")";
 }
 
 }  // namespace wbik

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <iostream>
@@ -166,13 +167,17 @@ TEST(Model, UnknownNamesThrowWithTheNearestNames) {
   message = errorMessage([&] { model.jointIndex("neckk"); });
   EXPECT_TRUE(contains(message, "'neck'")) << message;
 
-  // A mimic joint has no coordinate of its own; the nearest coordinate is its master's.
+  // A mimic joint has no coordinate of its own: the message says whose mimic it is.
   message = errorMessage([&] { model.dofIndex("r_shoulder"); });
-  EXPECT_TRUE(contains(message, "'l_shoulder'")) << message;
+  EXPECT_TRUE(contains(message, "'r_shoulder' is a mimic of 'l_shoulder'")) << message;
+  EXPECT_TRUE(contains(message, "r_shoulder = -1 * l_shoulder + 0.3")) << message;
 
-  // Nothing near: a long list is summarised, a short one is given in full.
+  // Nothing near: a long list is counted and its 8 nearest names shown; a short one in full.
   message = errorMessage([&] { model.frameIndex("zzzzzzzzzzzzzzzz"); });
-  EXPECT_TRUE(contains(message, "10") && !contains(message, "did you mean")) << message;
+  EXPECT_TRUE(contains(message, "the model has 10; the closest: '") &&
+              !contains(message, "did you mean"))
+      << message;
+  EXPECT_EQ(std::count(message.begin(), message.end(), '\''), 2 + 2 * 8) << message;
   wbik::ModelBuilder small;
   small.addLink({"base"}).addLink({"arm"});
   small.addJoint(joint("hinge", JointType::Continuous, "base", "arm", Isometry3d::Identity(),
@@ -180,6 +185,30 @@ TEST(Model, UnknownNamesThrowWithTheNearestNames) {
   const wbik::Model two = small.build();
   message = errorMessage([&] { two.frameIndex("zzzzzzzzzzzzzzzz"); });
   EXPECT_TRUE(contains(message, "'base'") && contains(message, "'arm'")) << message;
+}
+
+TEST(Model, UnknownNamesSuggestNamesThatContainThem) {
+  // "hand" is far in spelling from "arm_hand" and "arm_hand_tcp" but a part of both.
+  wbik::ModelBuilder builder;
+  builder.addLink({"base"});
+  std::string parent = "base";
+  for (int i = 1; i <= 9; ++i) {
+    const std::string link = "arm_link" + std::to_string(i);
+    builder.addLink({link});
+    builder.addJoint(joint(("arm_joint" + std::to_string(i)).c_str(), JointType::Continuous,
+                           parent.c_str(), link.c_str(), Isometry3d::Identity(),
+                           Vector3d::UnitZ()));
+    parent = link;
+  }
+  builder.addFrame("arm_hand", parent).addFrame("arm_hand_tcp", "arm_hand");
+  const wbik::Model model = builder.build();
+  const std::string message = errorMessage([&] { model.frameIndex("hand"); });
+  EXPECT_TRUE(contains(message, "unknown frame 'hand'; did you mean 'arm_hand', 'arm_hand_tcp'?"))
+      << message;
+  // Contained the other way round, and up to 8 names.
+  const std::string joints = errorMessage([&] { model.dofIndex("my_arm_joint"); });
+  EXPECT_TRUE(contains(joints, "did you mean")) << joints;
+  EXPECT_EQ(std::count(joints.begin(), joints.end(), '\''), 2 + 2 * 8) << joints;
 }
 
 TEST(Model, ParentIndicesAreTopologicalAndFollowTheTree) {

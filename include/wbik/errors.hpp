@@ -19,8 +19,14 @@ class ModelError : public std::runtime_error {
 std::vector<std::string> nearestNames(std::string_view name,
                                       const std::vector<std::string>& candidates,
                                       std::size_t max_count = 3);
+/// As above with an explicit largest edit distance.
+std::vector<std::string> nearestNames(std::string_view name,
+                                      const std::vector<std::string>& candidates,
+                                      std::size_t max_count, std::size_t tolerance);
 
-/// "unknown <kind> 'name'; did you mean 'a', 'b'?" (or the list of valid names when short).
+/// "unknown <kind> 'name'; did you mean 'a', 'b'?": up to 8 names close in spelling or containing
+/// `name` (or contained in it); all names when there are at most 8; otherwise, when nothing is
+/// close, the count and the 8 nearest anyway.
 std::string unknownNameMessage(std::string_view kind, std::string_view name,
                                const std::vector<std::string>& candidates);
 
