@@ -101,11 +101,11 @@ TEST(LookAtTask, JacobianMatchesFiniteDifferencesOnSmallTree) {
   LookAtTask world(model, "head", axis, eye);
   world.setReference(Eigen::Vector3d(1.0, 0.3, 0.4));
   LookAtTask other(model, "head", axis, eye, {{"r_tip", Eigen::Vector3d(0.01, 0.0, 0.02)}});
-  LookAtTask midpoint(model, "head", axis, eye, {{"l_tip", {}}, {"r_tip", {}}});
+  LookAtTask midpoint(model, "head", axis, eye, {{"l_tip"}, {"r_tip"}});
   midpoint.setReference(Eigen::Vector3d(0.0, 0.0, 0.05));
   LookAtTask mixed(model, "l_tip", Eigen::Vector3d::UnitX(), Eigen::Vector3d::Zero(),
-                   {{"", Eigen::Vector3d(0.5, -0.5, 1.0)}, {"head", {}}});
-  LookAtTask own_chain(model, "r_tool", Eigen::Vector3d::UnitY(), eye, {{"r_upper", {}}});
+                   {{"", Eigen::Vector3d(0.5, -0.5, 1.0)}, {"head"}});
+  LookAtTask own_chain(model, "r_tool", Eigen::Vector3d::UnitY(), eye, {{"r_upper"}});
   for (LookAtTask* task : {&world, &other, &midpoint, &mixed, &own_chain}) {
     task->resetCommand();
     EXPECT_LT(maxJacobianError(model, *task, 3), 1e-6) << task->name();
@@ -116,7 +116,7 @@ TEST(LookAtTask, JacobianMatchesFiniteDifferencesOnAsimo) {
   if (!wbik_test::haveAsimo()) GTEST_SKIP() << "models/asimo21.urdf not present";
   const wbik::Model& model = wbik_test::asimo();
   LookAtTask hands(model, "head_camera", Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero(),
-                   {{"l_hand_ref", {}}, {"r_hand_ref", {}}});
+                   {{"l_hand_ref"}, {"r_hand_ref"}});
   hands.resetCommand();
   EXPECT_LT(maxJacobianError(model, hands, 5), 1e-6);
 }
@@ -125,7 +125,7 @@ TEST(LookAtTask, JacobianMatchesFiniteDifferencesOnTalos) {
   const wbik::Model* model = sharedModel("talos_full_v2.urdf");
   if (!model) GTEST_SKIP() << "shared/urdf/talos_full_v2.urdf not present";
   LookAtTask gaze(*model, "rgbd_optical_frame", Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero(),
-                  {{"gripper_left_base_link", {}}, {"gripper_right_base_link", {}}});
+                  {{"gripper_left_base_link"}, {"gripper_right_base_link"}});
   gaze.resetCommand();
   EXPECT_LT(maxJacobianError(*model, gaze, 7), 1e-6);
   delete model;
@@ -136,7 +136,7 @@ TEST(LookAtTask, ValuesAgreeWithTheFramePoses) {
   wbik::Data data(model);
   std::mt19937 rng(11);
   const Eigen::Vector3d eye(0.02, 0.01, 0.03), axis = Eigen::Vector3d(0.2, 0.1, 1.0);
-  const std::vector<FramePoint> targets{{"l_tip", Eigen::Vector3d(0.01, 0, 0)}, {"r_tip", {}}};
+  const std::vector<FramePoint> targets{{"l_tip", Eigen::Vector3d(0.01, 0, 0)}, {"r_tip"}};
   LookAtTask task(model, "head", axis, eye, targets);
   const Eigen::Vector3d offset(0.0, 0.1, 0.2);
   task.setReference(offset);
@@ -190,8 +190,7 @@ TEST(LookAtTask, SingularCasesStayFinite) {
 TEST(LookAtTask, PseudoInverseLoopAimsTheAxisAtTheTarget) {
   const wbik::Model& model = wbik_test::smallTree();
   std::mt19937 rng(19);
-  LookAtTask task(model, "l_tip", Eigen::Vector3d::UnitX(), Eigen::Vector3d::Zero(),
-                  {{"r_tip", {}}});
+  LookAtTask task(model, "l_tip", Eigen::Vector3d::UnitX(), Eigen::Vector3d::Zero(), {{"r_tip"}});
   task.resetCommand();
   int reached = 0;
   for (int trial = 0; trial < 10; ++trial) {
@@ -210,7 +209,7 @@ TEST(LookAtTask, SolverGazesAtTheMidpointOfTheHandsWhileTheyMove) {
   auto& left = tasks.add<wbik::PositionTask>(model, "l_hand_ref");
   auto& right = tasks.add<wbik::PositionTask>(model, "r_hand_ref");
   tasks.add<LookAtTask>(model, "head_camera", Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero(),
-                        std::vector<FramePoint>{{"l_hand_ref", {}}, {"r_hand_ref", {}}});
+                        std::vector<FramePoint>{{"l_hand_ref"}, {"r_hand_ref"}});
   const wbik::JointLimitCost cost(model);
   wbik::Solver solver(model, tasks, &cost);
   wbik::Data data(model);
@@ -220,7 +219,7 @@ TEST(LookAtTask, SolverGazesAtTheMidpointOfTheHandsWhileTheyMove) {
       data.frame_pose[std::size_t(model.frameIndex("l_hand_ref"))].translation();
   const Eigen::Vector3d r0 =
       data.frame_pose[std::size_t(model.frameIndex("r_hand_ref"))].translation();
-  const std::vector<FramePoint> hands{{"l_hand_ref", {}}, {"r_hand_ref", {}}};
+  const std::vector<FramePoint> hands{{"l_hand_ref"}, {"r_hand_ref"}};
   auto gazeError = [&]() {
     const Geometry g = independent(model, data, "head_camera", Eigen::Vector3d::UnitZ(),
                                    Eigen::Vector3d::Zero(), hands, Eigen::Vector3d::Zero());
@@ -251,9 +250,9 @@ TEST(LookAtTask, BadArgumentsAreRejected) {
   EXPECT_THROW(LookAtTask(model, "head", Eigen::Vector3d::Zero()), std::invalid_argument);
   EXPECT_THROW(LookAtTask(model, "head", Eigen::Vector3d::UnitZ(), Eigen::Vector3d(NAN, 0, 0)),
                std::invalid_argument);
-  EXPECT_THROW(LookAtTask(model, "head", Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero(),
-                          {{"l_tipp", {}}}),
-               wbik::ModelError);
+  EXPECT_THROW(
+      LookAtTask(model, "head", Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero(), {{"l_tipp"}}),
+      wbik::ModelError);
   wbik::LookAtOptions options;
   options.singular_angle = 0.5;
   EXPECT_THROW(
@@ -268,7 +267,7 @@ TEST(LookAtTask, SolverStepsWithPoseAndGazeDoNotAllocate) {
                                          wbik::Axes{wbik::Axis::X, wbik::Axis::Y});
   auto& gaze =
       tasks.add<LookAtTask>(model, "head", Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero(),
-                            std::vector<FramePoint>{{"l_tip", {}}, {"r_tip", {}}});
+                            std::vector<FramePoint>{{"l_tip"}, {"r_tip"}});
   const wbik::JointLimitCost cost(model);
   wbik::Solver solver(model, tasks, &cost);
   wbik::Data data(model);

@@ -21,6 +21,8 @@
 namespace wbik {
 
 /// A point fixed to a frame: `point` in the coordinates of the frame named `frame` ("" = world).
+/// `{"l_hand"}` is the frame's origin; do not write `{"l_hand", {}}`: `{}` for an Eigen vector
+/// replaces the zero default with an uninitialised vector.
 struct FramePoint {
   std::string frame;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
