@@ -249,8 +249,8 @@ void printText(const Json& info, std::ostream& out) {
 
   out << "\njoints (limits in rad or m, velocity in rad/s or m/s; '-' = none):\n";
   for (const Json& j : info["joints"]) {
-    out << "  " << std::left << std::setw(28) << j["name"].get<std::string>() << std::setw(11)
-        << j["type"].get<std::string>() << std::right;
+    out << "  " << std::left << std::setw(28) << j["name"].get<std::string>() << ' '
+        << std::setw(11) << j["type"].get<std::string>() << std::right;
     if (j.contains("axis")) out << " axis " << triple(j["axis"], 3);
     if (j.contains("lower"))
       out << "  [" << number(j["lower"]) << ", " << number(j["upper"]) << "]";
@@ -279,7 +279,7 @@ void printText(const Json& info, std::ostream& out) {
   out << "\nframes (world position at the zero points [m]; mass [kg] of links):\n";
   for (const Json& f : info["frames"]) {
     out << "  " << std::setw(3) << f["index"].get<int>() << ' ' << std::left << std::setw(28)
-        << f["name"].get<std::string>() << std::setw(12) << f["type"].get<std::string>()
+        << f["name"].get<std::string>() << ' ' << std::setw(12) << f["type"].get<std::string>()
         << std::right << triple(f["position_at_zero_points"]);
     if (f.contains("mass") && f["mass"].get<double>() > 0.0) out << "  mass " << number(f["mass"]);
     out << '\n';
@@ -291,7 +291,7 @@ void printText(const Json& info, std::ostream& out) {
   for (const Json& c : info["collisions"]) {
     const Json& g = c["geometry"];
     const std::string type = g["type"];
-    out << "  " << std::left << std::setw(28) << c["link"].get<std::string>() << std::setw(9)
+    out << "  " << std::left << std::setw(28) << c["link"].get<std::string>() << ' ' << std::setw(9)
         << type << std::right;
     if (type == "sphere") out << " r " << number(g["radius"]);
     if (type == "box") out << " size " << triple(g["size"]);
