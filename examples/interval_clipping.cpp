@@ -179,7 +179,17 @@ void conePath() {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc > 1) {
+    // No options: --help (or anything else) prints the usage instead of the CSV.
+    const std::string argument = argv[1];
+    const bool help = argc == 2 && (argument == "-h" || argument == "--help");
+    (help ? std::cout : std::cerr)
+        << "usage: interval_clipping > intervals.csv\n"
+           "  Prints the box and cone clipping of Fig. 5 and Fig. 6 as CSV (columns\n"
+           "  figure,series,index,x,y,z) for scripts/plot_intervals.py. Takes no options.\n";
+    return help ? 0 : 2;
+  }
   std::cout << std::setprecision(10) << "figure,series,index,x,y,z\n";
   // Upper diagram of Fig. 5: only the y limit is exceeded.
   boxClipping("fig5_single", Eigen::Vector2d(1.0, 0.6), Eigen::Vector2d(0.45, 0.3),
