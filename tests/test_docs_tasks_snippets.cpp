@@ -166,6 +166,64 @@ TEST(DocsTasksSnippets, TaskSet) {
   EXPECT_EQ(tasks.update(model, data, J), 3);
 }
 
+TEST(DocsTasksSnippets, Pose) {
+  const wbik::Model& model = ::model();
+  const Eigen::VectorXd q = someConfiguration();
+  // BEGIN SNIPPET pose
+  // The right hand's full pose in the world: 3 position rows, then 3 rotation rows.
+  wbik::PoseTask hand(model, "r_hand");
+  // The bottle tip's pose in the upper body, its rotation about its own z axis left free: 5 rows.
+  wbik::PoseTask bottle(model, "bottle_tip", Eigen::Vector3d::Zero(), "upper_body", wbik::Axes(),
+                        wbik::Axes{wbik::Axis::X, wbik::Axis::Y});
+
+  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+  target.translation() = Eigen::Vector3d(0.35, -0.2, 0.9);
+  target.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  hand.setReference(target);  // both parts; setReference(Vector3d) sets the position alone
+  hand.resetCommand();
+
+  wbik::Data data(model);
+  wbik::forwardKinematics(model, data, q);
+  Eigen::MatrixXd J(hand.dim(), model.nv());
+  hand.update(model, data, J);
+  Eigen::VectorXd e(hand.dim());
+  hand.error(e);  // (p_cmd - p, log(R^T R_cmd)): the rotation part in r_hand's own axes
+  // END SNIPPET pose
+  EXPECT_EQ(bottle.dim(), 5);
+  EXPECT_LT((e.head<3>() - (target.translation() - hand.position())).norm(), 1e-15);
+  const Eigen::Matrix3d R = hand.rotation();
+  const Eigen::AngleAxisd w(Eigen::Matrix3d(R.transpose() * target.linear()));
+  EXPECT_LT((e.tail<3>() - w.angle() * w.axis()).norm(), 1e-12);
+}
+
+TEST(DocsTasksSnippets, LookAt) {
+  const wbik::Model& model = ::model();
+  const Eigen::VectorXd q = someConfiguration();
+  // BEGIN SNIPPET look_at
+  // The head camera's optical axis (its z axis) at the midpoint of both hands, and at a world
+  // point 10 cm above the glass orifice.
+  wbik::LookAtTask gaze(model, "head_camera", Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero(),
+                        {{"l_hand_ref"}, {"r_hand_ref"}});
+  wbik::LookAtTask above_glass(model, "head_camera", Eigen::Vector3d::UnitZ(),
+                               Eigen::Vector3d::Zero(),
+                               {{"glass_orifice", Eigen::Vector3d(0.0, 0.0, 0.1)}});
+  gaze.resetCommand();  // the reference, a world offset from the targets' mean, is zero
+
+  wbik::Data data(model);
+  wbik::forwardKinematics(model, data, q);
+  Eigen::MatrixXd J(2, model.nv());
+  gaze.update(model, data, J);
+  Eigen::VectorXd e(2);
+  gaze.error(e);  // (0, angle between the optical axis and the line of sight)
+  // END SNIPPET look_at
+  EXPECT_EQ(e[1], gaze.angle());
+  const Eigen::Vector3d mid =
+      0.5 * (data.frame_pose[std::size_t(model.frameIndex("l_hand_ref"))].translation() +
+             data.frame_pose[std::size_t(model.frameIndex("r_hand_ref"))].translation());
+  EXPECT_LT((gaze.targetPosition() - mid).norm(), 1e-15);
+  EXPECT_EQ(above_glass.dim(), 2);
+}
+
 // ---- the document and this file must show the same code ----
 
 std::string readFile(const std::string& path) {
@@ -225,7 +283,7 @@ std::map<std::string, std::string> documentSnippets() {
 TEST(DocsTasksSnippets, DocumentShowsExactlyTheCompiledCode) {
   const auto source = sourceSnippets();
   const auto document = documentSnippets();
-  ASSERT_EQ(source.size(), 6u);
+  ASSERT_EQ(source.size(), 8u);
   for (const auto& [name, code] : source) {
     const auto it = document.find(name);
     ASSERT_NE(it, document.end()) << "docs/tasks.md lacks snippet '" << name << "'";
