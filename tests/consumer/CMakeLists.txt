@@ -7,4 +7,9 @@ find_package(wbik 0.3 CONFIG REQUIRED)
 
 add_executable(wbik_consumer main.cpp)
 target_link_libraries(wbik_consumer PRIVATE wbik::wbik)
+# The package names its installed models folder; the consumer loads the ASIMO model from it.
+if(NOT EXISTS "${wbik_MODELS_DIR}/asimo21.urdf")
+  message(FATAL_ERROR "wbik_MODELS_DIR='${wbik_MODELS_DIR}' holds no asimo21.urdf")
+endif()
+target_compile_definitions(wbik_consumer PRIVATE WBIK_INSTALLED_MODELS_DIR="${wbik_MODELS_DIR}")
 target_compile_options(wbik_consumer PRIVATE -Wall -Wextra -Wpedantic -Werror)

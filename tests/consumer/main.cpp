@@ -1,6 +1,7 @@
 // Uses an installed wbik: builds a planar 2-link arm twice (with ModelBuilder and from URDF text,
 // which also needs urdfdom through the installed package), runs forward kinematics and checks the
-// hand position against the hand-computed one. Prints "wbik consumer: ok" and returns 0 on success.
+// hand position against the hand-computed one, and loads the installed ASIMO model from the
+// package's wbik_MODELS_DIR. Prints "wbik consumer: ok" and returns 0 on success.
 
 #include <wbik/wbik.hpp>
 
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 namespace {
 
@@ -84,6 +86,10 @@ int main() {
     const double built_error = handError("ModelBuilder:", builtArm(), q);
     const double urdf_error = handError("URDF:", wbik::loadUrdfString(kArmUrdf), q);
     const double error = std::max(built_error, urdf_error);
+    const wbik::Model asimo =
+        wbik::loadUrdfFile(std::string(WBIK_INSTALLED_MODELS_DIR) + "/asimo21.urdf");
+    std::printf("wbik consumer: installed asimo21 has %d coordinates\n", asimo.nq());
+    if (asimo.nq() != 21) return 1;
     if (!(error < 1e-12)) {
       std::printf("wbik consumer: forward kinematics off by %g\n", error);
       return 1;
