@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -23,7 +25,7 @@ struct Arguments {
   std::string model = std::string(WBIK_MODELS_DIR) + "/asimo21.urdf";
   std::optional<int> single_case;
   std::optional<Intervals> custom;
-  std::string csv_dir, summary_json;
+  std::string csv_dir, summary_json, trajectory;
   bool sensitivity = false;
   Settings settings;
 };
@@ -42,6 +44,8 @@ const char* kUsage =
     "  --csv DIR           write DIR/case<N>.csv (time series) and DIR/case<N>_joints.csv\n"
     "                      (world positions of every joint origin) per case\n"
     "  --summary-json FILE write the per-case figures as JSON\n"
+    "  --trajectory FILE   write the cases run (all four, or the one of --case) as a trajectory\n"
+    "                      file for the viewer (viewer/index.html, docs/viewer.md)\n"
     "  --sensitivity       print the case-4 ratio under the main model and step-width choices\n"
     "  --model FILE        another URDF with the same joint and frame names\n"
     "  --help              this text\n";
@@ -101,6 +105,8 @@ Arguments parse(int argc, char** argv) {
       a.csv_dir = text();
     } else if (f == "--summary-json") {
       a.summary_json = text();
+    } else if (f == "--trajectory") {
+      a.trajectory = text();
     } else if (f == "--sensitivity") {
       a.sensitivity = true;
     } else if (f == "--model") {
@@ -208,6 +214,22 @@ void sensitivity(const Arguments& a) {
     std::printf("%-34s %.3f\n", v.name.c_str(), caseFourRatio(a.model, v));
 }
 
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string caseDescription(int index, const Intervals& i) {
+  if (index == 1) return "case 1: no intervals (exact tracking)";
+  std::ostringstream o;
+  o << (index == 0 ? "custom case" : "case " + std::to_string(index)) << ": +-" << i.cone_deg
+    << " deg glass cone, +-" << i.xy_mm << " mm horizontally, +-" << i.z_mm << " mm vertically";
+  return o.str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -238,9 +260,21 @@ int main(int argc, char** argv) {
     // Ratios are always to case 1, which is run (without logging) when not among the cases.
     double reference_peak = 0.0;
     std::vector<std::pair<int, CaseResult>> results;
+    // One recorder per case, kept in a list that never moves them (each refers to the model).
+    std::vector<std::unique_ptr<wbik::TrajectoryRecorder>> recordings;
+    const std::string urdf = a.trajectory.empty() ? std::string() : readFile(a.model);
     for (const auto& [index, intervals] : cases) {
       std::vector<Sample> log;
-      const CaseResult r = run(model, intervals, a.settings, a.csv_dir.empty() ? nullptr : &log);
+      wbik::TrajectoryRecorder* recording = nullptr;
+      if (!a.trajectory.empty()) {
+        recordings.push_back(std::make_unique<wbik::TrajectoryRecorder>(
+            model, index == 0 ? "custom" : "case " + std::to_string(index)));
+        recording = recordings.back().get();
+        recording->setUrdfText(urdf);
+        recording->setDescription(caseDescription(index, intervals));
+      }
+      const CaseResult r =
+          run(model, intervals, a.settings, a.csv_dir.empty() ? nullptr : &log, 10, recording);
       if (index == 1) reference_peak = r.peak_cost;
       if (!a.csv_dir.empty()) writeCsv(a.csv_dir, index, model, log);
       results.emplace_back(index, r);
@@ -254,6 +288,12 @@ int main(int argc, char** argv) {
         return 2;
       }
       out << json(model, results, reference_peak);
+    }
+    if (!a.trajectory.empty()) {
+      std::vector<const wbik::TrajectoryRecorder*> list;
+      for (const auto& r : recordings)
+        list.push_back(r.get());
+      wbik::TrajectoryRecorder::writeFile(a.trajectory, list);
     }
     for (const auto& [index, r] : results)
       if (!r.finite || r.failed_steps > 0) return 1;

@@ -26,6 +26,7 @@
 #include "wbik/tasks/attitude_2d_task.hpp"
 #include "wbik/tasks/relative_position_task.hpp"
 #include "wbik/trajectory.hpp"
+#include "wbik/trajectory_recorder.hpp"
 #include "wbik/urdf.hpp"
 
 namespace wbik::pouring {
@@ -263,19 +264,45 @@ inline double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
-/// Runs one case; `log` (optional) receives a sample every `log_every` steps.
+/// The channels of a pouring recording (-1: the case has no such interval).
+struct RecordingChannels {
+  int cost = -1, box = -1, cone = -1, phi_ref = -1, phi = -1;
+};
+
+/// Adds the pouring channels to a recorder that has none yet and reserves room for `samples`:
+/// both task frames, the joint-limit cost, the box and cone the case has, and phi_ref and phi.
+inline RecordingChannels prepareRecording(TrajectoryRecorder& recorder, const Intervals& intervals,
+                                          int samples) {
+  RecordingChannels c;
+  recorder.addFrame("bottle_tip");
+  recorder.addFrame("glass_orifice");
+  c.cost = recorder.addCost("joint_limit");
+  if (intervals.xy_mm > 0.0 || intervals.z_mm > 0.0) c.box = recorder.addBox("bottle_tip");
+  if (intervals.cone_deg > 0.0) c.cone = recorder.addCone("glass_axis");
+  c.phi_ref = recorder.addStatusValue("phi_ref");
+  c.phi = recorder.addStatusValue("phi");
+  recorder.reserve(samples);
+  return c;
+}
+
+/// Runs one case; `log` (optional) receives a sample every `log_every` steps, and so does
+/// `recording` (optional; a recorder without channels, which run() adds).
 inline CaseResult run(const Model& model, const Intervals& intervals, const Settings& settings,
-                      std::vector<Sample>* log = nullptr, int log_every = 10) {
+                      std::vector<Sample>* log = nullptr, int log_every = 10,
+                      TrajectoryRecorder* recording = nullptr) {
   Scenario s(model, intervals, settings);
   CaseResult r;
   r.intervals = intervals;
   const Eigen::Vector3d box(intervals.xy_mm * 1e-3, intervals.xy_mm * 1e-3, intervals.z_mm * 1e-3);
   const int steps = static_cast<int>(std::lround(settings.duration / settings.dt));
+  RecordingChannels channels;
+  if (recording) channels = prepareRecording(*recording, intervals, steps / log_every + 1);
   Eigen::VectorXd q_prev = s.q(), q_prev2 = s.q();
   Eigen::Vector3d glass_low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d glass_high = -glass_low;
   for (int k = 0; k < steps; ++k) {
-    if (!s.step().ok()) ++r.failed_steps;
+    const SolverStatus status = s.step();
+    if (!status.ok()) ++r.failed_steps;
     const Eigen::VectorXd& q = s.q();
     if (!q.allFinite()) {
       r.finite = false;
@@ -329,6 +356,24 @@ inline CaseResult run(const Model& model, const Intervals& intervals, const Sett
       r.max_interval_violation =
           std::max(r.max_interval_violation,
                    std::max(0.0, c->displacementAngle() / kDeg - intervals.cone_deg));
+    }
+    if (recording && k % log_every == 0 && recording->record(t, q, s.data(), status)) {
+      const Eigen::Vector3d glass = s.point("glass_orifice");
+      recording->setCost(channels.cost, cost);
+      recording->setStatusValue(channels.phi_ref, s.phiReference());
+      recording->setStatusValue(channels.phi, phi);
+      if (const BoxInterval* b = s.box()) {
+        // The box lies around the reference in world axes (the task's coordinates), centred on
+        // the middle of [lower, upper].
+        const Eigen::Vector3d reference = glass + s.relativePosition().reference();
+        const Eigen::Vector3d lower = b->lowerLimits(), upper = b->upperLimits();
+        recording->setBox(channels.box, reference + 0.5 * (lower + upper), 0.5 * (upper - lower),
+                          Eigen::Quaterniond::Identity(), reference + b->displacement(),
+                          s.point("bottle_tip"));
+      }
+      if (const ConeInterval* c = s.cone())
+        recording->setCone(channels.cone, glass, c->referenceAxis(), c->maxAngle(),
+                           c->commandAxis(), glass_axis);
     }
     if (log && k % log_every == 0) {
       Sample smp;

@@ -6,6 +6,9 @@ include(${PROJECT_SOURCE_DIR}/cmake/KdlReference.cmake)
 # Where the tests find the project's models and, when present, the shared corpus of real URDFs.
 get_filename_component(WBIK_SHARED_URDF_DIR "${PROJECT_SOURCE_DIR}/../shared/urdf" ABSOLUTE)
 
+# nlohmann-json reads back what TrajectoryRecorder writes (the library itself does not need it).
+find_package(nlohmann_json 3 QUIET)
+
 # One test binary per test file: tests/test_<name>.cpp.
 file(GLOB WBIK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${WBIK_TEST_SOURCES})
@@ -16,6 +19,15 @@ foreach(source ${WBIK_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE
     WBIK_MODELS_DIR="${WBIK_MODELS_DIR}" WBIK_SHARED_URDF_DIR="${WBIK_SHARED_URDF_DIR}"
     WBIK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(name STREQUAL "test_trajectory_recorder")
+    if(nlohmann_json_FOUND)
+      target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
+    else()
+      message(STATUS "nlohmann-json not found: ${name} is not built")
+      set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL ON)
+      continue()
+    endif()
+  endif()
   if(name MATCHES "_kdl$")
     if(WBIK_HAVE_KDL)
       target_link_libraries(${name} PRIVATE wbik_kdl_reference)
