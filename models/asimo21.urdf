@@ -20,6 +20,14 @@
 -->
 <robot name="asimo21">
 
+  <!-- Colours of the visual elements. The <visual> elements only draw the robot (e.g. in
+       viewer/); they change neither the kinematics nor the inertia. -->
+  <material name="body"><color rgba="0.90 0.90 0.88 1"/></material>
+  <material name="joint"><color rgba="0.38 0.40 0.45 1"/></material>
+  <material name="visor"><color rgba="0.08 0.08 0.10 1"/></material>
+  <material name="bottle"><color rgba="0.15 0.55 0.25 0.9"/></material>
+  <material name="glass"><color rgba="0.55 0.75 1.00 0.5"/></material>
+
   <!-- ================================================================== heel frame on the world -->
   <!-- The heel frame is centred between the feet on the heel edge (paper II.A). Its planar motion
        is what walking produces; +-5 m is a work area, not a mechanical stop. -->
@@ -57,6 +65,17 @@
       <mass value="9.0"/>
       <inertia ixx="0.16350" ixy="0" ixz="0" iyy="0.12300" iyz="0" izz="0.11310"/>
     </inertial>
+    <!-- Visual only (no effect on kinematics or inertia): the two feet. -->
+    <visual>
+      <origin xyz="0.08 0.09 0.02" rpy="0 0 0"/>
+      <geometry><box size="0.22 0.1 0.04"/></geometry>
+      <material name="joint"/>
+    </visual>
+    <visual>
+      <origin xyz="0.08 -0.09 0.02" rpy="0 0 0"/>
+      <geometry><box size="0.22 0.1 0.04"/></geometry>
+      <material name="joint"/>
+    </visual>
   </link>
 
   <!-- ========================================================= upper body relative to the heel -->
@@ -124,6 +143,38 @@
       <mass value="29.0"/>
       <inertia ixx="1.07107" ixy="0" ixz="0" iyy="0.89707" iyz="0" izz="0.45240"/>
     </inertial>
+    <!-- Visual only: legs drawn rigid with the pelvis (they are not modelled joint by joint),
+         hips, trunk, backpack and neck. -->
+    <visual>
+      <origin xyz="0 0.09 -0.33" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.055" length="0.58"/></geometry>
+      <material name="body"/>
+    </visual>
+    <visual>
+      <origin xyz="0 -0.09 -0.33" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.055" length="0.58"/></geometry>
+      <material name="body"/>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><box size="0.2 0.3 0.14"/></geometry>
+      <material name="joint"/>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0.24" rpy="0 0 0"/>
+      <geometry><box size="0.22 0.36 0.34"/></geometry>
+      <material name="body"/>
+    </visual>
+    <visual>
+      <origin xyz="-0.17 0 0.25" rpy="0 0 0"/>
+      <geometry><box size="0.14 0.3 0.3"/></geometry>
+      <material name="body"/>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0.44" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.035" length="0.08"/></geometry>
+      <material name="joint"/>
+    </visual>
   </link>
 
   <!-- ====================================================================================== head -->
@@ -152,6 +203,17 @@
       <mass value="3.2"/>
       <inertia ixx="0.02827" ixy="0" ixz="0" iyy="0.02357" iyz="0" izz="0.02603"/>
     </inertial>
+    <!-- Visual only: helmet and visor. -->
+    <visual>
+      <origin xyz="0.01 0 0.07" rpy="0 0 0"/>
+      <geometry><sphere radius="0.11"/></geometry>
+      <material name="body"/>
+    </visual>
+    <visual>
+      <origin xyz="0.10 0 0.07" rpy="0 0 0"/>
+      <geometry><box size="0.04 0.14 0.06"/></geometry>
+      <material name="visor"/>
+    </visual>
   </link>
   <!-- Camera in the visor, optical convention: z along the gaze (head x), x to the right, y down. -->
   <link name="head_camera"/>
@@ -203,6 +265,22 @@
       <mass value="2.2"/>
       <inertia ixx="0.00999" ixy="0" ixz="0" iyy="0.00999" iyz="0" izz="0.00223"/>
     </inertial>
+    <!-- Visual only: shoulder ball, upper arm and elbow ball. -->
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.055"/></geometry>
+      <material name="joint"/>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.11" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.042" length="0.22"/></geometry>
+      <material name="body"/>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.22" rpy="0 0 0"/>
+      <geometry><sphere radius="0.045"/></geometry>
+      <material name="joint"/>
+    </visual>
   </link>
   <!-- Upper arm 0.22 m. The elbow bends one way only: 0 is the straight arm, -2.6 rad (150 deg) full
        flexion. -->
@@ -219,6 +297,12 @@
       <mass value="1.6"/>
       <inertia ixx="0.00597" ixy="0" ixz="0" iyy="0.00597" iyz="0" izz="0.00128"/>
     </inertial>
+    <!-- Visual only. -->
+    <visual>
+      <origin xyz="0 0 -0.10" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.038" length="0.2"/></geometry>
+      <material name="body"/>
+    </visual>
   </link>
   <!-- Forearm 0.20 m. The wrist turns the hand about the forearm's long axis by +-pi: a motor-driven
        wrist is not bound to the human +-90 deg of pronation/supination, and the full half turn lets
@@ -236,6 +320,23 @@
       <mass value="0.6"/>
       <inertia ixx="0.00112" ixy="0" ixz="0" iyy="0.00084" iyz="0" izz="0.00053"/>
     </inertial>
+    <!-- Visual only: the fist and the bottle through it along the hand's x axis (base at
+         x = -0.05, body up to 0.14, neck up to the opening at 0.22; see bottle_tip_joint). -->
+    <visual>
+      <origin xyz="0 0 -0.07" rpy="0 0 0"/>
+      <geometry><box size="0.06 0.07 0.11"/></geometry>
+      <material name="joint"/>
+    </visual>
+    <visual>
+      <origin xyz="0.045 0 -0.08" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.035" length="0.19"/></geometry>
+      <material name="bottle"/>
+    </visual>
+    <visual>
+      <origin xyz="0.18 0 -0.08" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.014" length="0.08"/></geometry>
+      <material name="bottle"/>
+    </visual>
   </link>
   <!-- Hand reference point: the centre of the closed fist, 0.08 m beyond the wrist (paper II.A). -->
   <link name="l_hand_ref"/>
@@ -293,6 +394,22 @@
       <mass value="2.2"/>
       <inertia ixx="0.00999" ixy="0" ixz="0" iyy="0.00999" iyz="0" izz="0.00223"/>
     </inertial>
+    <!-- Visual only: shoulder ball, upper arm and elbow ball. -->
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.055"/></geometry>
+      <material name="joint"/>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.11" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.042" length="0.22"/></geometry>
+      <material name="body"/>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.22" rpy="0 0 0"/>
+      <geometry><sphere radius="0.045"/></geometry>
+      <material name="joint"/>
+    </visual>
   </link>
   <joint name="r_elbow" type="revolute">
     <parent link="r_upper_arm"/>
@@ -307,6 +424,12 @@
       <mass value="1.6"/>
       <inertia ixx="0.00597" ixy="0" ixz="0" iyy="0.00597" iyz="0" izz="0.00128"/>
     </inertial>
+    <!-- Visual only. -->
+    <visual>
+      <origin xyz="0 0 -0.10" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.038" length="0.2"/></geometry>
+      <material name="body"/>
+    </visual>
   </link>
   <joint name="r_wrist" type="revolute">
     <parent link="r_forearm"/>
@@ -321,6 +444,18 @@
       <mass value="0.6"/>
       <inertia ixx="0.00112" ixy="0" ixz="0" iyy="0.00084" iyz="0" izz="0.00053"/>
     </inertial>
+    <!-- Visual only: the fist and the glass in it (base at x = -0.035, opening at 0.065; see
+         glass_orifice_joint). -->
+    <visual>
+      <origin xyz="0 0 -0.07" rpy="0 0 0"/>
+      <geometry><box size="0.06 0.07 0.11"/></geometry>
+      <material name="joint"/>
+    </visual>
+    <visual>
+      <origin xyz="0.015 0 -0.08" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.04" length="0.1"/></geometry>
+      <material name="glass"/>
+    </visual>
   </link>
   <link name="r_hand_ref"/>
   <joint name="r_hand_ref_joint" type="fixed">
