@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Installs wbik's build and test dependencies from Debian's packages (Debian 12 "bookworm"):
-# compiler, CMake, Eigen, urdfdom, GoogleTest, Google Benchmark and, as a test reference, KDL.
-# Non-interactive and idempotent: packages already present are left as they are. Runs as root
-# (a fresh machine has no sudo) or through sudo.
+# compiler, CMake, Eigen, urdfdom, GoogleTest, Google Benchmark, as test references KDL and
+# nlohmann-json, and for the viewer (viewer/) node, npm and Chromium, then the viewer's npm
+# packages (three.js, urdf-loader, puppeteer-core) from its lock file. Non-interactive and
+# idempotent: packages already present are left as they are. Runs as root (a fresh machine has
+# no sudo) or through sudo.
 #
 #   bash scripts/install-deps.sh               # everything needed to build and test
 #   bash scripts/install-deps.sh --with-plots  # plus matplotlib for the pouring figures
@@ -12,13 +14,19 @@ packages=(
   build-essential cmake git pkg-config
   libeigen3-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  liborocos-kdl-dev libkdl-parser-dev
+  liborocos-kdl-dev libkdl-parser-dev nlohmann-json3-dev
+  chromium
 )
+# Debian's node and npm, unless a node with npm is installed already (e.g. from NodeSource, whose
+# nodejs package conflicts with Debian's npm).
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
 for arg in "$@"; do
   case "$arg" in
     --with-plots) packages+=(python3-matplotlib python3-numpy) ;;
     -h | --help)
-      sed -n '2,8s/^# \{0,1\}//p' "$0"
+      sed -n '2,11s/^# \{0,1\}//p' "$0"
       exit 0
       ;;
     *)
@@ -38,8 +46,27 @@ missing=()
 for p in "${packages[@]}"; do
   installed "$p" || missing+=("$p")
 done
+# The viewer's npm packages, exactly as locked; skipped when node_modules is already from this
+# lock file.
+install_viewer_packages() {
+  local viewer
+  viewer="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/viewer"
+  if ! command -v npm >/dev/null 2>&1; then
+    echo "install-deps: npm not found, the viewer's packages are not installed" >&2
+    return 0
+  fi
+  if [[ -f "$viewer/node_modules/.package-lock.json" &&
+        "$viewer/node_modules/.package-lock.json" -nt "$viewer/package-lock.json" ]]; then
+    echo "install-deps: viewer/node_modules is up to date"
+    return 0
+  fi
+  echo "install-deps: npm ci in viewer/"
+  (cd "$viewer" && npm ci --no-audit --no-fund --loglevel=error)
+}
+
 if ((${#missing[@]} == 0)); then
   echo "install-deps: all ${#packages[@]} packages present"
+  install_viewer_packages
   exit 0
 fi
 
@@ -63,3 +90,4 @@ for p in "${missing[@]}"; do
   installed "$p" || { echo "install-deps: $p did not install" >&2; exit 1; }
 done
 echo "install-deps: installed ${missing[*]}"
+install_viewer_packages

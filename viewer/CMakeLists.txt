@@ -1,0 +1,12 @@
+# The viewer's test in headless Chromium (viewer/test/browser_test.mjs). Registered when node is
+# found; the script itself reports "skipped" (77) when Chromium or viewer/node_modules (npm ci)
+# is missing. Screenshots land in <build>/viewer/browser_test/.
+find_program(WBIK_NODE node)
+if(NOT WBIK_NODE)
+  message(STATUS "node not found: the viewer's browser test is not registered")
+  return()
+endif()
+add_test(NAME viewer_browser
+  COMMAND ${WBIK_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test/browser_test.mjs
+    --pouring $<TARGET_FILE:pouring> --out ${CMAKE_CURRENT_BINARY_DIR}/browser_test)
+set_tests_properties(viewer_browser PROPERTIES LABELS browser TIMEOUT 120 SKIP_RETURN_CODE 77)
