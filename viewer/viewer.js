@@ -339,7 +339,8 @@ function update() {
   for (const [key, value] of Object.entries(sample.status || {})) {
     const row = status.insertRow();
     row.insertCell().textContent = key;
-    row.insertCell().textContent = typeof value === 'number' ? value.toPrecision(4) : `${value}`;
+    row.insertCell().textContent =
+        typeof value === 'number' && !Number.isInteger(value) ? value.toPrecision(4) : `${value}`;
   }
   $('time-label').textContent = `${sample.t.toFixed(2)} s`;
   plot.draw(state.current, state.time);

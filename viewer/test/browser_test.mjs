@@ -16,10 +16,11 @@ import path from 'node:path';
 import {startServer} from '../serve.mjs';
 
 const SKIP = 77;
-const WATCHDOG_MS = 50000;
+const WATCHDOG_MS = 75000;
 // Fraction of the scene's pixels that must change between two instants, and when an overlay is
-// hidden. Measured at 900 x 560: 1.2 % (4 s to 6 s, the bottle dwells upside down) to 6 % (1 s to
-// 4 s); 0.2 % for the box and 0.3 % for the cone. A still robot or a missing overlay changes none.
+// hidden. Measured at 900 x 560: 1.2 % (4 s to 6 s, the bottle dwells upside down) to 5.1 % (1 s
+// to 4 s); 0.19 % for the box and 0.23 % for the cone. A still robot or a missing overlay changes
+// none.
 const MOTION_BOUND = 0.005;
 const OVERLAY_BOUND = 0.0005;
 const PIXEL_THRESHOLD = 24;  // a pixel differs when a channel differs by more than this
@@ -191,19 +192,29 @@ try {
   check(noIntervals.boxes.bottle_tip === false && noIntervals.cones.glass_axis === false,
         'case 1 (no intervals) shows neither box nor cone');
 
-  // Playing advances time.
+  // Playing advances time (by at least 0.1 s within 10 s: a loaded machine renders slowly).
   await slideTo(2);
   await page.click('#play');
-  await new Promise((resolve) => setTimeout(resolve, 400));
+  const advanced = await page.waitForFunction(() => window.wbikViewer.time() > 2.1, {timeout: 10000})
+      .then(() => true, () => false);
   await page.click('#play');
   const played = await page.evaluate(() => window.wbikViewer.time());
-  check(played > 2.05, `playing for 0.4 s moves from t = 2 s to ${played.toFixed(3)} s`);
+  check(advanced, `playing moves the time from 2 s to ${played.toFixed(3)} s`);
+  const paused = await page.evaluate(() => window.wbikViewer.time());
+  await new Promise((resolve) => setTimeout(resolve, 200));
+  check(await page.evaluate(() => window.wbikViewer.time()) === paused, 'pausing stops the time');
 
   // The screenshots for the documentation show the whole joint-limit panel.
   if (args.screenshots) await page.setViewport({width: 1000, height: 880});
+  const nearLimit = () => page.$$eval('#limits .limit.near', (rows) => rows.map((r) => r.dataset.coordinate));
   for (let k = 0; k < 4; ++k) {
     await selectCase(k);
     await slideTo(4.5);
+    // Upside down, case 1 rides the left shoulder-yaw limit (docs/viewer.md); the intervals keep
+    // every joint away from its limits.
+    const near = await nearLimit();
+    if (k === 0) check(JSON.stringify(near) === '["l_shoulder_yaw"]', `case 1 at 4.5 s near a limit: ${near}`);
+    if (k === 3) check(near.length === 0, `case 4 at 4.5 s near a limit: ${near.length ? near : 'none'}`);
     await page.screenshot({path: path.join(args.out, `case${k + 1}.png`)});
     if (args.screenshots) {
       mkdirSync(args.screenshots, {recursive: true});
