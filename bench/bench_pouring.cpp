@@ -481,6 +481,29 @@ void pouringFourCases(benchmark::State& state, const wbik::Model& model) {
   state.counters["steps"] = 4.0 * settings.duration / settings.dt;
 }
 
+// One sample of the pouring recording (pouring --trajectory): both frames' poses from Data, q, the
+// cost, the box, the cone, the solver status and two status values. KDL has nothing like it.
+void trajectoryRecordSample(benchmark::State& state, WbikPouring& pouring_step) {
+  pouring::Scenario& s = pouring_step.scenario;
+  wbik::TrajectoryRecorder recorder(pouring_step.model);
+  const pouring::RecordingChannels c = pouring::prepareRecording(recorder, s.intervals(), 1 << 16);
+  const wbik::SolverStatus status = s.step();
+  const Eigen::Vector3d glass = s.point("glass_orifice"), tip = s.point("bottle_tip");
+  const Eigen::Vector3d half(0.02, 0.02, 0.04), axis = s.axis("glass_orifice");
+  double t = 0.0;
+  for (auto _ : state) {
+    if (recorder.size() == recorder.capacity()) recorder.clear();  // keeps the room
+    recorder.record(t, s.q(), s.data(), status);
+    recorder.setCost(c.cost, 0.5);
+    recorder.setBox(c.box, glass, half, Eigen::Quaterniond::Identity(), tip, tip);
+    recorder.setCone(c.cone, glass, Eigen::Vector3d::UnitZ(), 0.26, axis, axis);
+    recorder.setStatusValue(c.phi_ref, t);
+    recorder.setStatusValue(c.phi, t);
+    t += 1e-3;
+    benchmark::ClobberMemory();
+  }
+}
+
 }  // namespace
 
 void registerPouringBenchmarks() {
@@ -489,6 +512,9 @@ void registerPouringBenchmarks() {
   benchmark::RegisterBenchmark("BM_PouringRun/four_cases", pouringFourCases,
                                std::cref(wbik_pouring.model))
       ->Unit(benchmark::kMillisecond);
+  static WbikPouring recorded_pouring;
+  benchmark::RegisterBenchmark("BM_TrajectoryRecord/pouring_sample", trajectoryRecordSample,
+                               std::ref(recorded_pouring));
 #ifdef WBIK_HAVE_KDL
   static KdlPouring kdl_pouring(wbik_pouring);
   checkAgainstHandWritten(wbik_pouring, kdl_pouring, CheckRun::Pool);
