@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -12,7 +14,9 @@
 #include "support/allocation_counter.hpp"
 #include "support/arm_model.hpp"
 #include "support/test_support.hpp"
+#include "wbik/joint_limit_cost.hpp"
 #include "wbik/kinematics.hpp"
+#include "wbik/tasks/position_task.hpp"
 #include "wbik/trajectory_recorder.hpp"
 
 namespace {
@@ -250,6 +254,74 @@ TEST(TrajectoryRecorder, PouringCommandsLieInsideTheirIntervals) {
   // The intervals are used, not only respected: the commands reach the rims.
   EXPECT_GT(largest_offset, 0.015);
   EXPECT_GT(largest_angle, 14.0 * kDeg);
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The snippet of docs/viewer.md, compiled and run; the next test checks that the document shows
+// exactly this code.
+TEST(TrajectoryRecorder, DocsSnippetRecordsALoop) {
+  const wbik::Model model = wbik_test::makeArm(6);
+  const std::string urdf_text = "<robot name=\"arm\"/>";
+  wbik::TaskSet tasks;
+  tasks.add<wbik::PositionTask>(model, "tip").setReference(Eigen::Vector3d(0.8, 0.4, 0.3));
+  const wbik::JointLimitCost cost(model);
+  wbik::Solver solver(model, tasks, &cost);
+  wbik::Data data(model);
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(model.nq(), 0.2);
+  const double dt = 0.01;
+  const int steps = 50;
+  const std::string path = testing::TempDir() + "/wbik_docs_snippet_trajectory.json";
+  // BEGIN SNIPPET recorder
+  wbik::TrajectoryRecorder recorder(model, "reaching");
+  recorder.setUrdfText(urdf_text);  // or setUrdfPath("robot.urdf"), relative to the file
+  recorder.addFrame("tip");
+  const int cost_channel = recorder.addCost("joint_limit");
+  recorder.reserve(steps);
+  for (int k = 0; k < steps; ++k) {
+    const wbik::SolverStatus status = solver.step(data, q, dt);
+    wbik::forwardKinematics(model, data, q);  // the recorder reads the frames' poses from data
+    recorder.record((k + 1) * dt, q, data, status);
+    recorder.setCost(cost_channel, cost.value(q));
+  }
+  recorder.writeFile(path);
+  // END SNIPPET recorder
+  const json file = json::parse(readText(path));
+  EXPECT_EQ(file["model"]["urdf"], urdf_text);
+  const json& samples = file["trajectories"][0]["samples"];
+  ASSERT_EQ(samples.size(), 50u);
+  EXPECT_NEAR(samples[49]["t"].get<double>(), 0.5, 1e-12);
+  EXPECT_LE((vector(samples[49]["q"]) - q).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_NEAR(samples[49]["costs"]["joint_limit"].get<double>(), cost.value(q), 1e-8);
+  EXPECT_LE((vector(samples[49]["frames"]["tip"]["position"]) -
+             data.frame_pose[static_cast<std::size_t>(model.frameIndex("tip"))].translation())
+                .norm(),
+            1e-8);
+  EXPECT_EQ(samples[0]["status"]["code"], "ok");
+  std::remove(path.c_str());
+}
+
+TEST(TrajectoryRecorder, DocsShowTheCompiledSnippet) {
+  const std::string source =
+      readText(std::string(WBIK_SOURCE_DIR) + "/tests/test_trajectory_recorder.cpp");
+  const std::string begin = "  // BEGIN SNIPPET recorder\n", end = "  // END SNIPPET recorder";
+  const std::size_t from = source.find(begin) + begin.size(), to = source.find(end);
+  ASSERT_LT(from, to);
+  std::istringstream lines(source.substr(from, to - from));
+  std::string code, line;
+  while (std::getline(lines, line))
+    code += (line.size() >= 2 ? line.substr(2) : std::string()) + "\n";
+  const std::string doc = readText(std::string(WBIK_SOURCE_DIR) + "/docs/viewer.md");
+  const std::string marker = "<!-- snippet: recorder -->\n```cpp\n";
+  const std::size_t at = doc.find(marker);
+  ASSERT_NE(at, std::string::npos) << "docs/viewer.md lacks the recorder snippet";
+  const std::size_t start = at + marker.size();
+  EXPECT_EQ(doc.substr(start, doc.find("```\n", start) - start), code);
 }
 
 }  // namespace

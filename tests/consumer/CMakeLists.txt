@@ -3,7 +3,7 @@
 cmake_minimum_required(VERSION 3.22)
 project(wbik_consumer LANGUAGES CXX)
 
-find_package(wbik 0.2 CONFIG REQUIRED)
+find_package(wbik 0.3 CONFIG REQUIRED)
 
 add_executable(wbik_consumer main.cpp)
 target_link_libraries(wbik_consumer PRIVATE wbik::wbik)
