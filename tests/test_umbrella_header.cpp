@@ -13,4 +13,7 @@ TEST(UmbrellaHeader, DeclaresTheWholeApi) {
   wbik::Data data(model);
   Eigen::VectorXd q = model.zeroPoints();
   EXPECT_TRUE(solver.step(data, q, 1e-3).ok());
+  wbik::TrajectoryRecorder recorder(model);
+  recorder.reserve(1);
+  EXPECT_TRUE(recorder.record(0.0, q, data));
 }

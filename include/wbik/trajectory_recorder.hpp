@@ -7,6 +7,7 @@
 // format "wbik-trajectory", version 1) with a small built-in writer: no JSON library needed.
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>

@@ -25,4 +25,5 @@
 #include "wbik/tasks/position_task.hpp"
 #include "wbik/tasks/relative_position_task.hpp"
 #include "wbik/trajectory.hpp"
+#include "wbik/trajectory_recorder.hpp"
 #include "wbik/urdf.hpp"
