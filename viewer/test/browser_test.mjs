@@ -145,7 +145,8 @@ try {
   const file = JSON.parse((await import('node:fs')).readFileSync(trajectoryPath, 'utf8'));
   const visuals = (file.model.urdf.replace(/<!--[\s\S]*?-->/g, '').match(/<visual\b/g) || []).length;
   const meshes = await page.evaluate(() => window.wbikViewer.meshCount());
-  check(visuals > 20 && meshes === visuals, `robot meshes: ${meshes}, <visual> elements: ${visuals}`);
+  // 23: the count docs/viewer.md gives for asimo21.
+  check(visuals === 23 && meshes === visuals, `robot meshes: ${meshes}, <visual> elements: ${visuals}`);
   const cases = await page.evaluate(() => window.wbikViewer.caseNames());
   check(JSON.stringify(cases) === JSON.stringify(['case 1', 'case 2', 'case 3', 'case 4']),
         `cases ${JSON.stringify(cases)}`);
