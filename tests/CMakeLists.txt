@@ -10,6 +10,9 @@ get_filename_component(wbik_default_shared_urdf "${PROJECT_SOURCE_DIR}/../shared
 set(WBIK_SHARED_URDF_DIR "${wbik_default_shared_urdf}" CACHE PATH
     "The shared corpus of real robots' URDFs; tests that need it skip when it is absent")
 
+# nlohmann-json reads back what TrajectoryRecorder writes (the library itself does not need it).
+find_package(nlohmann_json 3 QUIET)
+
 # One test binary per test file: tests/test_<name>.cpp.
 file(GLOB WBIK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${WBIK_TEST_SOURCES})
@@ -20,6 +23,15 @@ foreach(source ${WBIK_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE
     WBIK_MODELS_DIR="${WBIK_MODELS_DIR}" WBIK_SHARED_URDF_DIR="${WBIK_SHARED_URDF_DIR}"
     WBIK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(name STREQUAL "test_trajectory_recorder")
+    if(nlohmann_json_FOUND)
+      target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
+    else()
+      message(STATUS "nlohmann-json not found: ${name} is not built")
+      set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL ON)
+      continue()
+    endif()
+  endif()
   if(name MATCHES "_kdl$")
     if(WBIK_HAVE_KDL)
       target_link_libraries(${name} PRIVATE wbik_kdl_reference)
