@@ -1,0 +1,391 @@
+#pragma once
+// The joint velocity of eq. 2 inside a box lo <= qdot <= hi per coordinate, on the packed
+// problem of the solver: m task rows J over the packed columns with their W^-1, the diagonal
+// regularisation R of J W^-1 J^T (row softness, singularity damping), the task velocity xdot and
+// the null-space velocity qn = -alpha W^-1 grad.
+//
+// Two levels, the task before the null-space term:
+//  1. The largest task scale s in [0, 1] for which J qdot = s xdot has a solution in the box, and
+//     the solution of least W-norm, min 1/2 qdot^T W qdot, among them. It follows the solution
+//     of that box-constrained problem as s grows from 0 (a parametric active set): a free
+//     coordinate that reaches a bound is fixed there, a fixed one whose multiplier changes sign
+//     is released. It stops at s = 1 or where fixing the next coordinate would leave the free
+//     columns unable to span the task rows (then no larger s is feasible). Unlike greedy
+//     saturation in the null space, which never releases, this is scale-optimal.
+//  2. The null-space term moved toward qn within the freedom the task leaves: qdot + beta d,
+//     d = P (qn - qdot) with P the W^-1-weighted projector onto the null space of the free
+//     columns, beta as large as the box allows; the coordinate that stops it is fixed at its
+//     bound and the rest continues (saturation in the null space, one level lower).
+// When zero velocity is outside the box (acceleration limits, a start outside the position
+// limits) s scales from the box's point nearest zero, q0, to the task: J qdot = s xdot +
+// (1 - s) J q0. Never fails; no allocation after construction.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "wbik/detail/packed_ldlt.hpp"
+#include "wbik/detail/weighted_gram.hpp"
+
+namespace wbik {
+
+struct SaturatedSolveProblem {
+  int rows = 0;                      // m
+  const double* jacobian = nullptr;  // column c at jacobian + c * stride, m entries
+  Eigen::Index stride = 0;
+  const int* columns = nullptr;  // the packed coordinates
+  int num_columns = 0;
+  const double* weights = nullptr;              // W^-1 of each packed column
+  const double* regularization = nullptr;       // m entries added to the diagonal of J W^-1 J^T
+  const double* task_velocity = nullptr;        // m entries
+  const double* null_space_velocity = nullptr;  // per coordinate (indexed by c)
+  const double* lower = nullptr;                // per coordinate: the box
+  const double* upper = nullptr;
+};
+
+struct SaturatedSolveResult {
+  double task_scale = 1.0;
+  bool full_null_space = true;
+  /// Active-set changes of both levels; the cap (4 nv + 8 each) is a guard against cycling on
+  /// degenerate problems, after which the last feasible point is returned.
+  int iterations = 0;
+};
+
+enum class BoundState : std::uint8_t { Free, AtLower, AtUpper };
+
+class SaturatedSolve {
+ public:
+  /// 1 - (leverage of a column) below this: fixing it would take the last support of a task
+  /// direction from the free columns.
+  static constexpr double kRankTolerance = 1e-10;
+
+  SaturatedSolve(int max_rows, int nv) : max_rows_(std::max(max_rows, 1)) {
+    const int m = max_rows_;
+    gram_.setZero((m + 1) * (m + 1));
+    factor_.setZero(m * m);
+    inverse_diagonal_.setZero(m);
+    column_.setZero(m);
+    y_task_.setZero(m);
+    y_rest_.setZero(m);
+    offset_.setZero(m);
+    shifted_task_.setZero(m);
+    work_.setZero(m);
+    state_.assign(static_cast<std::size_t>(nv), BoundState::Free);
+    pinned_.assign(static_cast<std::size_t>(nv), false);
+    decoupled_.assign(static_cast<std::size_t>(nv), false);
+    order_.reserve(static_cast<std::size_t>(nv));
+    free_columns_.reserve(static_cast<std::size_t>(nv));
+    free_weights_.setZero(nv);
+    weight_of_.setZero(nv);
+    zero_.setZero(nv);
+    bound_.setZero(nv);
+    slope_.setZero(nv);
+    offset_q_.setZero(nv);
+    qdot_.setZero(nv);
+    direction_.setZero(nv);
+    along_.setZero(nv);
+    origin_.setZero(nv);
+    shifted_lower_.setZero(nv);
+    shifted_upper_.setZero(nv);
+    rest_.setZero(nv);
+  }
+
+  /// qdot[c] for every packed coordinate c (others untouched). Every qdot[c] is in its box.
+  SaturatedSolveResult solve(const SaturatedSolveProblem& p, double* qdot) {
+    SaturatedSolveResult result;
+    order_.clear();
+    const int n = p.num_columns;
+    // Level 1 runs in delta = qdot - q0, whose box contains zero.
+    for (int k = 0; k < n; ++k) {
+      const int c = p.columns[k];
+      const std::size_t u = static_cast<std::size_t>(c);
+      weight_of_[c] = p.weights[k];
+      const double lo = p.lower[c], hi = p.upper[c];
+      origin_[c] = std::min(std::max(0.0, lo), hi);
+      shifted_lower_[c] = lo - origin_[c];
+      shifted_upper_[c] = hi - origin_[c];
+      pinned_[u] = !(lo < hi);
+      state_[u] = BoundState::Free;
+      qdot_[c] = 0.0;
+      if (pinned_[u]) fix(c, BoundState::AtUpper, 0.0);
+    }
+    const int m = std::min(p.rows, max_rows_);
+    result.task_scale = m > 0 ? taskLevel(p, m, result.iterations) : 1.0;
+    for (int k = 0; k < n; ++k) {
+      const int c = p.columns[k];
+      qdot_[c] += origin_[c];
+      bound_[c] += origin_[c];
+    }
+    result.full_null_space = nullSpaceLevel(p, m, result.iterations);
+    for (int k = 0; k < n; ++k) {
+      const int c = p.columns[k];
+      // The solves leave the free coordinates inside the box up to rounding.
+      qdot[c] = std::min(std::max(qdot_[c], p.lower[c]), p.upper[c]);
+    }
+    return result;
+  }
+
+  /// After solve(): the coordinate's place in the box, and the fixed ones in the order fixed.
+  BoundState state(int c) const { return state_[static_cast<std::size_t>(c)]; }
+  const std::vector<int>& fixedInOrder() const { return order_; }
+
+ private:
+  void fix(int c, BoundState side, double value) {
+    state_[static_cast<std::size_t>(c)] = side;
+    bound_[c] = value;
+    qdot_[c] = value;
+    order_.push_back(c);
+  }
+  void release(int c) {
+    state_[static_cast<std::size_t>(c)] = BoundState::Free;
+    order_.erase(std::find(order_.begin(), order_.end(), c));
+  }
+  bool isFree(int c) const { return state_[static_cast<std::size_t>(c)] == BoundState::Free; }
+
+  const double* column(const SaturatedSolveProblem& p, int c) const {
+    return p.jacobian + c * p.stride;
+  }
+  static double dot(int m, const double* a, const double* b) {
+    double sum = 0.0;
+    for (int i = 0; i < m; ++i)
+      sum += a[i] * b[i];
+    return sum;
+  }
+
+  // (J_F W_F^-1 J_F^T + R) over the free columns into factor_; false when it is singular.
+  bool factorFree(const SaturatedSolveProblem& p, int m) {
+    free_columns_.clear();
+    for (int k = 0; k < p.num_columns; ++k) {
+      const int c = p.columns[k];
+      if (!isFree(c)) continue;
+      free_weights_[static_cast<Eigen::Index>(free_columns_.size())] = weight_of_[c];
+      free_columns_.push_back(c);
+    }
+    double* A = gram_.data();
+    detail::weightedGram(m, p.jacobian, p.stride, free_columns_.data(), free_weights_.data(),
+                         static_cast<int>(free_columns_.size()), zero_.data(), A);
+    for (int r = 0; r < m; ++r)
+      A[r * m + r] += p.regularization[r];
+    return detail::factorLdlt(m, A, 0.0, factor_.data(), inverse_diagonal_.data(), work_.data());
+  }
+  void solveInPlace(int m, double* b) const {
+    detail::solveLdlt(m, factor_.data(), inverse_diagonal_.data(), b);
+  }
+
+  // May coordinate c be fixed without the free columns losing a task direction? Its leverage
+  // w_c J_c^T A_F^-1 J_c reaches 1 exactly when it is the last support of one.
+  bool canFix(const SaturatedSolveProblem& p, int m, int c) {
+    const double* Jc = column(p, c);
+    for (int i = 0; i < m; ++i)
+      column_[i] = Jc[i];
+    solveInPlace(m, column_.data());
+    const double leverage = weight_of_[c] * dot(m, Jc, column_.data());
+    return 1.0 - leverage > kRankTolerance;
+  }
+
+  // For the current sets: A_F y = s (xdot - J q0) + J q0 - J_S b_S = s y_task + y_rest, and per
+  // column J_c^T y_task, J_c^T y_rest; the free ones move as qdot_c(s) = s slope_c + offset_c.
+  bool evaluate(const SaturatedSolveProblem& p, int m) {
+    if (!factorFree(p, m)) return false;
+    y_rest_.head(m).setZero();
+    for (int c : order_)
+      y_rest_.head(m) -= bound_[c] * Eigen::Map<const Eigen::VectorXd>(column(p, c), m);
+    y_task_.head(m) = shifted_task_.head(m);
+    solveInPlace(m, y_task_.data());
+    solveInPlace(m, y_rest_.data());
+    for (int k = 0; k < p.num_columns; ++k) {
+      const int c = p.columns[k];
+      const double* Jc = column(p, c);
+      along_[c] = dot(m, Jc, y_task_.data());
+      rest_[c] = dot(m, Jc, y_rest_.data());
+      slope_[c] = weight_of_[c] * along_[c];
+      offset_q_[c] = weight_of_[c] * rest_[c];
+    }
+    return true;
+  }
+
+  // The multiplier of a fixed coordinate's bound, dL/dqdot_c = b_c / w_c - J_c^T y(s), must stay
+  // <= 0 at an upper bound (>= 0 at a lower one): sign * (g0 - s along) <= 0.
+  double multiplierSign(int c) const {
+    return state_[static_cast<std::size_t>(c)] == BoundState::AtUpper ? 1.0 : -1.0;
+  }
+  double multiplierOffset(int c) const { return bound_[c] / weight_of_[c] - rest_[c]; }
+
+  // Fixing `entering` would leave the free columns short of a task direction: the path goes on
+  // only if a fixed coordinate leaves in exchange (a pivot, as in the simplex method), one that
+  // then moves into its box while the entering one's multiplier keeps its sign. Most recently
+  // fixed first. False (sets as before) when none does: then no larger scale is feasible.
+  bool exchange(const SaturatedSolveProblem& p, int m, int entering, BoundState side, double s) {
+    const double entering_bound =
+        side == BoundState::AtUpper ? shifted_upper_[entering] : shifted_lower_[entering];
+    for (std::size_t r = order_.size(); r-- > 0;) {
+      const int leaving = order_[r];
+      if (pinned_[static_cast<std::size_t>(leaving)]) continue;
+      const BoundState leaving_side = state_[static_cast<std::size_t>(leaving)];
+      const double leaving_bound = bound_[leaving];
+      release(leaving);
+      fix(entering, side, entering_bound);
+      if (evaluate(p, m)) {
+        const double inward =
+            leaving_side == BoundState::AtLower ? slope_[leaving] : -slope_[leaving];
+        const double sign = multiplierSign(entering);
+        const double g = sign * (multiplierOffset(entering) - s * along_[entering]);
+        const double scale = 1e-9 * (1.0 + std::abs(multiplierOffset(entering)));
+        if (inward >= -1e-12 * (1.0 + std::abs(slope_[leaving])) && g <= scale &&
+            sign * along_[entering] >= -1e-12 * (1.0 + std::abs(along_[entering])))
+          return true;
+      }
+      release(entering);
+      fix(leaving, leaving_side, leaving_bound);
+      qdot_[entering] = entering_bound;
+    }
+    return false;
+  }
+
+  // Level 1 (see the top of the file); leaves the solution in qdot_ and returns s.
+  double taskLevel(const SaturatedSolveProblem& p, int m, int& iterations) {
+    const int n = p.num_columns;
+    // J q0, q0 the box's point nearest zero: the start of the path, s = 0.
+    offset_.head(m).setZero();
+    for (int k = 0; k < n; ++k) {
+      const int c = p.columns[k];
+      if (origin_[c] != 0.0)
+        offset_.head(m) += origin_[c] * Eigen::Map<const Eigen::VectorXd>(column(p, c), m);
+    }
+    for (int i = 0; i < m; ++i)
+      shifted_task_[i] = p.task_velocity[i] - offset_[i];
+    const int cap = 4 * n + 8;
+    double s = 0.0;
+    int last_changed = -1;
+    for (int iteration = 0;; ++iteration) {
+      if (!evaluate(p, m)) return s;  // no free column left and no regularisation
+      double next = 1.0;
+      int event = -1;
+      BoundState event_side = BoundState::Free;
+      for (int k = 0; k < n; ++k) {
+        const int c = p.columns[k];
+        double t = std::numeric_limits<double>::infinity();
+        BoundState side = BoundState::Free;
+        if (isFree(c)) {
+          // Where does qdot_c(s) reach a bound?
+          if (slope_[c] > 0.0) {
+            t = (shifted_upper_[c] - offset_q_[c]) / slope_[c];
+            side = BoundState::AtUpper;
+          } else if (slope_[c] < 0.0) {
+            t = (shifted_lower_[c] - offset_q_[c]) / slope_[c];
+            side = BoundState::AtLower;
+          }
+        } else if (!pinned_[static_cast<std::size_t>(c)]) {
+          // Where does the multiplier of its bound change sign?
+          const double sign = multiplierSign(c), g0 = multiplierOffset(c);
+          if (sign * (g0 - s * along_[c]) > 0.0) {
+            t = s;
+          } else if (sign * along_[c] < 0.0) {
+            t = g0 / along_[c];
+          }
+        }
+        if (c == last_changed && t <= s) continue;  // just changed at this s
+        t = std::max(t, s);
+        if (t < next) next = t, event = c, event_side = side;
+      }
+      s = next;
+      for (int k = 0; k < n; ++k) {
+        const int c = p.columns[k];
+        if (isFree(c)) qdot_[c] = s * slope_[c] + offset_q_[c];
+      }
+      if (event < 0 || s >= 1.0) return 1.0;
+      if (iteration >= cap) return s;
+      ++iterations;
+      if (event_side == BoundState::Free) {
+        release(event);
+      } else if (canFix(p, m, event)) {
+        fix(event, event_side,
+            event_side == BoundState::AtUpper ? shifted_upper_[event] : shifted_lower_[event]);
+      } else if (!exchange(p, m, event, event_side, s)) {
+        return s;  // no larger scale is feasible
+      }
+      last_changed = event;
+    }
+  }
+
+  // Level 2 (see the top of the file); true when the null-space term went in whole. Columns
+  // with no task row (all zero in J) take qn clamped to their box on their own.
+  bool nullSpaceLevel(const SaturatedSolveProblem& p, int m, int& iterations) {
+    const int n = p.num_columns;
+    bool whole = true, coupled_motion = false;
+    for (int k = 0; k < n; ++k) {
+      const int c = p.columns[k];
+      const std::size_t u = static_cast<std::size_t>(c);
+      const double* Jc = column(p, c);
+      bool zero = true;
+      for (int i = 0; i < m; ++i)
+        zero &= Jc[i] == 0.0;
+      decoupled_[u] = zero;
+      const double qn = p.null_space_velocity[c];
+      if (!zero) {
+        coupled_motion |= qn != 0.0;
+      } else if (isFree(c)) {
+        if (qn > p.upper[c] || qn < p.lower[c]) {
+          const bool upper = qn > p.upper[c];
+          fix(c, upper ? BoundState::AtUpper : BoundState::AtLower,
+              upper ? p.upper[c] : p.lower[c]);
+          whole = false;
+        } else {
+          qdot_[c] = qn;
+        }
+      }
+    }
+    if (!coupled_motion) return whole;
+    const int cap = 4 * n + 8;
+    for (int iteration = 0; iteration <= cap; ++iteration) {
+      // d = e - W^-1 J^T A_F^-1 J e over the free columns, e = qn - qdot.
+      if (!factorFree(p, m)) return false;
+      work_.head(m).setZero();
+      for (int k = 0; k < n; ++k) {
+        const int c = p.columns[k];
+        if (!isFree(c) || decoupled_[static_cast<std::size_t>(c)]) continue;
+        direction_[c] = p.null_space_velocity[c] - qdot_[c];
+        work_.head(m) += direction_[c] * Eigen::Map<const Eigen::VectorXd>(column(p, c), m);
+      }
+      solveInPlace(m, work_.data());
+      double beta = 1.0;
+      int limiting = -1;
+      for (int k = 0; k < n; ++k) {
+        const int c = p.columns[k];
+        if (!isFree(c) || decoupled_[static_cast<std::size_t>(c)]) continue;
+        const double d = direction_[c] -= weight_of_[c] * dot(m, column(p, c), work_.data());
+        double t = std::numeric_limits<double>::infinity();
+        if (d > 0.0) t = (p.upper[c] - qdot_[c]) / d;
+        if (d < 0.0) t = (p.lower[c] - qdot_[c]) / d;
+        t = std::max(t, 0.0);
+        if (t < beta) beta = t, limiting = c;
+      }
+      for (int k = 0; k < n; ++k) {
+        const int c = p.columns[k];
+        if (isFree(c) && !decoupled_[static_cast<std::size_t>(c)]) qdot_[c] += beta * direction_[c];
+      }
+      if (limiting < 0) return whole;
+      whole = false;
+      ++iterations;
+      if (!canFix(p, m, limiting)) return false;
+      const bool upper = direction_[limiting] > 0.0;
+      fix(limiting, upper ? BoundState::AtUpper : BoundState::AtLower,
+          upper ? p.upper[limiting] : p.lower[limiting]);
+    }
+    return false;
+  }
+
+  int max_rows_;
+  Eigen::VectorXd gram_, factor_, inverse_diagonal_, column_, y_task_, y_rest_, offset_;
+  Eigen::VectorXd shifted_task_, work_;
+  std::vector<BoundState> state_;
+  std::vector<bool> pinned_, decoupled_;
+  std::vector<int> order_, free_columns_;
+  Eigen::VectorXd free_weights_, weight_of_, zero_, bound_, slope_, offset_q_, qdot_, direction_;
+  Eigen::VectorXd along_, rest_, origin_, shifted_lower_, shifted_upper_;
+};
+
+}  // namespace wbik
