@@ -1,6 +1,8 @@
 #include "wbik/model.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <utility>
 
 #include "wbik/errors.hpp"
 
@@ -15,10 +17,69 @@ int findIndex(const Names& names, std::string_view name) {
 
 }  // namespace
 
-Model::Model() {
+std::uint64_t Model::nextId() {
+  // Models are built concurrently (one URDF per thread); relaxed order is enough for uniqueness.
+  static std::atomic<std::uint64_t> counter{0};
+  return counter.fetch_add(1, std::memory_order_relaxed) + 1;
+}
+
+Model::Model(Model&& other) : id_(0) {
+  moveFrom(other);
+}
+
+Model& Model::operator=(Model&& other) {
+  if (this != &other) moveFrom(other);
+  return *this;
+}
+
+void Model::moveFrom(Model& other) {
+  id_ = std::exchange(other.id_, nextId());
+  spec_ = std::move(other.spec_);
+  parents_ = std::move(other.parents_);
+  joint_types_ = std::move(other.joint_types_);
+  placements_ = std::move(other.placements_);
+  axes_ = std::move(other.axes_);
+  joint_dofs_ = std::move(other.joint_dofs_);
+  mimic_multipliers_ = std::move(other.mimic_multipliers_);
+  mimic_offsets_ = std::move(other.mimic_offsets_);
+  joint_names_ = std::move(other.joint_names_);
+  joint_shortcuts_ = std::move(other.joint_shortcuts_);
+  revolute_joints_ = std::move(other.revolute_joints_);
+  dof_names_ = std::move(other.dof_names_);
+  lower_ = std::move(other.lower_);
+  upper_ = std::move(other.upper_);
+  velocity_limits_ = std::move(other.velocity_limits_);
+  zero_points_ = std::move(other.zero_points_);
+  bounded_ = std::move(other.bounded_);
+  frames_ = std::move(other.frames_);
+  frame_shortcuts_ = std::move(other.frame_shortcuts_);
+  // The source becomes the empty model (only the world frame), whatever the moves left in it.
+  other.spec_ = ModelSpec();
+  for (auto* v : {&other.parents_, &other.joint_dofs_, &other.revolute_joints_})
+    v->clear();
+  other.joint_types_.clear();
+  other.placements_.clear();
+  other.axes_.clear();
+  other.mimic_multipliers_.clear();
+  other.mimic_offsets_.clear();
+  other.joint_names_.clear();
+  other.joint_shortcuts_.clear();
+  other.dof_names_.clear();
+  for (auto* v : {&other.lower_, &other.upper_, &other.velocity_limits_, &other.zero_points_})
+    v->resize(0);
+  other.bounded_.clear();
+  other.frames_.assign(1, worldFrame());
+  other.frame_shortcuts_.clear();
+}
+
+Frame Model::worldFrame() {
   Frame world;
   world.name = "world";
-  frames_.push_back(world);
+  return world;
+}
+
+Model::Model() : id_(nextId()) {
+  frames_.push_back(worldFrame());
 }
 
 std::vector<std::string> Model::frameNames() const {

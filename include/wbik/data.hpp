@@ -2,6 +2,7 @@
 // Per-call buffers of the kinematics, sized once for a model so that nothing allocates later.
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <vector>
 
 #include "wbik/model.hpp"
@@ -15,7 +16,14 @@ struct Data {
         joint_cos(Eigen::VectorXd::Ones(model.numJoints())),
         joint_pose(static_cast<std::size_t>(model.numJoints()), Eigen::Isometry3d::Identity()),
         joint_axis(static_cast<std::size_t>(model.numJoints()), Eigen::Vector3d::Zero()),
-        frame_pose(static_cast<std::size_t>(model.numFrames()), Eigen::Isometry3d::Identity()) {}
+        frame_pose(static_cast<std::size_t>(model.numFrames()), Eigen::Isometry3d::Identity()),
+        model_id_(model.id()) {}
+
+  /// The Model::id() of the model the buffers are sized for. Solver::step and the kinematics
+  /// functions refuse a Data of another model (their sizes need not match).
+  std::uint64_t modelId() const { return model_id_; }
+  /// True when the buffers fit `model`: built for it (or a copy of it).
+  bool isFor(const Model& model) const { return model_id_ == model.id(); }
 
   /// Position of every elementary joint, mimic joints included (multiplier * q + offset).
   Eigen::VectorXd joint_position;
@@ -28,6 +36,9 @@ struct Data {
   std::vector<Eigen::Vector3d> joint_axis;
   /// World pose of every frame (links and user frames).
   std::vector<Eigen::Isometry3d> frame_pose;
+
+ private:
+  std::uint64_t model_id_;
 };
 
 }  // namespace wbik

@@ -1,10 +1,20 @@
 #pragma once
 // Forward kinematics and world-frame Jacobians, as free functions over (model, data, q).
 // Nothing here allocates: every output is caller-owned storage.
+//
+// Misuse is refused, never written out of bounds: the functions that fill caller storage return
+// false and write nothing when `data` was built for another model, q has the wrong size, an
+// output has too few columns or a frame index is outside [-1, numFrames()) (-1 is the world, as
+// the tasks' referenceFrame() returns it; its Jacobians are zero). These are a few integer
+// compares per call.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "wbik/data.hpp"
@@ -157,16 +167,24 @@ inline void updateFrame(const Model& model, Data& data, int f) {
 
 }  // namespace detail
 
+/// True when `frame` is a frame of `model` or -1, the world.
+inline bool isFrameOrWorld(const Model& model, int frame) {
+  return frame >= -1 && frame < model.numFrames();
+}
+
 /// World poses of every joint frame and every frame, and world joint axes: one forward pass.
-/// `q` must have model.nq() entries. Only the rotation and translation blocks of the poses in
-/// `data` are written; Data keeps their last rows at (0 0 0 1).
-inline void forwardKinematics(const Model& model, Data& data,
+/// Only the rotation and translation blocks of the poses in `data` are written; Data keeps their
+/// last rows at (0 0 0 1). False, with nothing written, when `q` does not have model.nq()
+/// entries or `data` is of another model.
+inline bool forwardKinematics(const Model& model, Data& data,
                               const Eigen::Ref<const Eigen::VectorXd>& q) {
+  if (!data.isFor(model) || q.size() != model.nq()) return false;
   detail::updateJointPositions(model, data, q, model.revoluteJoints());
   for (int j = 0; j < model.numJoints(); ++j)
     detail::updateJoint(model, data, j);
   for (int f = 0; f < model.numFrames(); ++f)
     detail::updateFrame(model, data, f);
+  return true;
 }
 
 /// Some frames and every joint on their paths to the root, in topological order: what a set of
@@ -175,7 +193,7 @@ inline void forwardKinematics(const Model& model, Data& data,
 class KinematicSubset {
  public:
   /// Every joint and frame of the model.
-  explicit KinematicSubset(const Model& model) {
+  explicit KinematicSubset(const Model& model) : model_id_(model.id()) {
     for (int j = 0; j < model.numJoints(); ++j)
       joints_.push_back(j);
     for (int f = 0; f < model.numFrames(); ++f)
@@ -183,14 +201,18 @@ class KinematicSubset {
     revolute_joints_ = model.revoluteJoints();
   }
   /// The given frames (indices into model.frames(); duplicates are fine, negative entries, the
-  /// world, are skipped) and their ancestors. Throws std::out_of_range for an index past the
-  /// model's frames.
-  KinematicSubset(const Model& model, const std::vector<int>& frames) {
+  /// world, are skipped) and their ancestors. Throws std::out_of_range naming the index for one
+  /// past the model's frames (e.g. a task built for another model).
+  KinematicSubset(const Model& model, const std::vector<int>& frames) : model_id_(model.id()) {
     std::vector<bool> joint_used(static_cast<std::size_t>(model.numJoints()), false);
     std::vector<bool> frame_used(static_cast<std::size_t>(model.numFrames()), false);
     for (int f : frames) {
       if (f < 0) continue;
-      frame_used.at(static_cast<std::size_t>(f)) = true;
+      if (f >= model.numFrames())
+        throw std::out_of_range("KinematicSubset: frame index " + std::to_string(f) +
+                                " is not a frame of the model (it has " +
+                                std::to_string(model.numFrames()) + ")");
+      frame_used[static_cast<std::size_t>(f)] = true;
       for (int j = model.frame(f).parent_joint; j >= 0 && !joint_used[static_cast<std::size_t>(j)];
            j = model.parents()[static_cast<std::size_t>(j)])
         joint_used[static_cast<std::size_t>(j)] = true;
@@ -208,29 +230,36 @@ class KinematicSubset {
   const std::vector<int>& frames() const { return frames_; }
   /// The revolute ones among joints(): those whose sine and cosine forward kinematics computes.
   const std::vector<int>& revoluteJoints() const { return revolute_joints_; }
+  /// Model::id() of the model the subset was built for.
+  std::uint64_t modelId() const { return model_id_; }
 
  private:
   std::vector<int> joints_, frames_, revolute_joints_;
+  std::uint64_t model_id_;
 };
 
 /// Forward kinematics of the joints and frames of `subset` only (same results for those as the
-/// full pass).
-inline void forwardKinematics(const Model& model, Data& data,
+/// full pass). False, with nothing written, for a wrong-size q or a data or subset of another
+/// model.
+inline bool forwardKinematics(const Model& model, Data& data,
                               const Eigen::Ref<const Eigen::VectorXd>& q,
                               const KinematicSubset& subset) {
+  if (!data.isFor(model) || subset.modelId() != model.id() || q.size() != model.nq()) return false;
   detail::updateJointPositions(model, data, q, subset.revoluteJoints());
   for (int j : subset.joints())
     detail::updateJoint(model, data, j);
   for (int f : subset.frames())
     detail::updateFrame(model, data, f);
+  return true;
 }
 
 namespace detail {
 
 /// Calls visit(u) for every elementary joint u on the path from frame `frame` to the root, and
-/// for nothing else: Jacobian columns off that path are zero.
+/// for nothing else: Jacobian columns off that path are zero. Frame -1 (the world) has none.
 template <typename Visit>
 inline void forEachJointOnPath(const Model& model, int frame, Visit&& visit) {
+  if (frame < 0) return;
   const auto& parents = model.parents();
   for (int j = model.frames()[static_cast<std::size_t>(frame)].parent_joint; j >= 0;
        j = parents[static_cast<std::size_t>(j)])
@@ -251,17 +280,34 @@ class JointPath {
     bool revolute;      // else prismatic
   };
   JointPath() = default;
-  /// The path from frame `frame` to the root, frame side first.
-  JointPath(const Model& model, int frame) {
+  /// The path from frame `frame` to the root, frame side first (empty for -1, the world).
+  /// Throws std::out_of_range for an index that is not a frame of `model`.
+  JointPath(const Model& model, int frame) : model_id_(model.id()) {
+    if (!isFrameOrWorld(model, frame))
+      throw std::out_of_range("JointPath: frame index " + std::to_string(frame) +
+                              " is not a frame of the model");
     detail::forEachJointOnPath(model, frame, [&](std::size_t u) { add(model, u); });
   }
-  /// The given elementary joints, in the given order.
-  JointPath(const Model& model, const std::vector<int>& joints) {
-    for (int j : joints)
+  /// The given elementary joints, in the given order. Throws std::out_of_range for an index that
+  /// is not a joint of `model`.
+  JointPath(const Model& model, const std::vector<int>& joints) : model_id_(model.id()) {
+    for (int j : joints) {
+      if (j < 0 || j >= model.numJoints())
+        throw std::out_of_range("JointPath: joint index " + std::to_string(j) +
+                                " is not a joint of the model");
       add(model, static_cast<std::size_t>(j));
+    }
   }
   const std::vector<Joint>& joints() const { return joints_; }
   bool empty() const { return joints_.empty(); }
+  /// Model::id() of the model it was built for (0 for an empty default path, which fits any).
+  std::uint64_t modelId() const { return model_id_; }
+  /// Columns a Jacobian must have to take this path's columns: the largest coordinate + 1.
+  Eigen::Index requiredColumns() const { return required_columns_; }
+  /// True when the path can be applied to `data` and to an output with `columns` columns.
+  bool fits(const Data& data, Eigen::Index columns) const {
+    return (model_id_ == 0 || model_id_ == data.modelId()) && columns >= required_columns_;
+  }
 
   /// Elementary joint u as a path entry, read from the model.
   static Joint describe(const Model& model, std::size_t u) {
@@ -270,8 +316,13 @@ class JointPath {
   }
 
  private:
-  void add(const Model& model, std::size_t u) { joints_.push_back(describe(model, u)); }
+  void add(const Model& model, std::size_t u) {
+    joints_.push_back(describe(model, u));
+    required_columns_ = std::max(required_columns_, joints_.back().dof + 1);
+  }
   std::vector<Joint> joints_;
+  std::uint64_t model_id_ = 0;
+  Eigen::Index required_columns_ = 0;
 };
 
 namespace detail {
@@ -300,16 +351,31 @@ inline void addProjectedRotationColumn(const Data& data, const JointPath::Joint&
 
 }  // namespace detail
 
+namespace detail {
+
+/// The checks every Jacobian function makes before it writes: data of this model, a frame (or
+/// the world) of it, nv columns.
+inline bool jacobianArgumentsValid(const Model& model, const Data& data, int frame,
+                                   Eigen::Index columns) {
+  return data.isFor(model) && isFrameOrWorld(model, frame) && columns == model.nv();
+}
+
+}  // namespace detail
+
 /// J += scale * (world-frame translational Jacobian of the point `point`, given in frame
 /// `frame`'s coordinates and fixed to it). Touches only the columns on the frame's path to the
-/// root, so that differences of Jacobians (relative positions) need no temporaries.
-inline void addPointJacobian(const Model& model, const Data& data, int frame,
+/// root, so that differences of Jacobians (relative positions) need no temporaries. False (J
+/// untouched) on misuse, see the top of this file.
+inline bool addPointJacobian(const Model& model, const Data& data, int frame,
                              const Eigen::Vector3d& point, double scale,
                              Eigen::Ref<Eigen::Matrix3Xd> J) {
+  if (!detail::jacobianArgumentsValid(model, data, frame, J.cols())) return false;
+  if (frame < 0) return true;  // a point fixed to the world does not move
   const Eigen::Vector3d p = data.frame_pose[static_cast<std::size_t>(frame)] * point;
   detail::forEachJointOnPath(model, frame, [&](std::size_t u) {
     detail::addPointColumn(data, JointPath::describe(model, u), p, scale, J);
   });
+  return true;
 }
 
 /// The joints on the paths from two frames to the root, split where the paths meet: those on the
@@ -339,9 +405,13 @@ inline SplitPaths splitPaths(const Model& model, int frame_a, int frame_b) {
 /// J += J_a - J_b, the world-frame translational Jacobians of the world point p_a fixed to the
 /// first frame of `paths` and p_b fixed to the second. A joint on both paths moves both points:
 /// its column is a x (p_a - p_b) for a revolute joint, zero for a prismatic one, found once.
-inline void addPointJacobianDifference(const Data& data, const SplitPaths& paths,
+/// False (J untouched) when the paths are of another model than `data` or J has too few columns.
+inline bool addPointJacobianDifference(const Data& data, const SplitPaths& paths,
                                        const Eigen::Vector3d& p_a, const Eigen::Vector3d& p_b,
                                        Eigen::Ref<Eigen::Matrix3Xd> J) {
+  const Eigen::Index n = J.cols();
+  if (!paths.first.fits(data, n) || !paths.second.fits(data, n) || !paths.shared.fits(data, n))
+    return false;
   for (const JointPath::Joint& joint : paths.first.joints())
     detail::addPointColumn(data, joint, p_a, 1.0, J);
   for (const JointPath::Joint& joint : paths.second.joints())
@@ -350,53 +420,69 @@ inline void addPointJacobianDifference(const Data& data, const SplitPaths& paths
   for (const JointPath::Joint& joint : paths.shared.joints())
     if (joint.revolute)
       J.col(joint.dof) += joint.multiplier * data.joint_axis[joint.joint].cross(d);
+  return true;
 }
 
 /// World-frame translational Jacobian (3 x nv) of the point `point` given in frame `frame`'s
 /// coordinates and fixed to it. Writes every column: zero off the frame's path to the root.
-inline void pointJacobian(const Model& model, const Data& data, int frame,
+/// False (J untouched) on misuse.
+inline bool pointJacobian(const Model& model, const Data& data, int frame,
                           const Eigen::Vector3d& point, Eigen::Ref<Eigen::Matrix3Xd> J) {
+  if (!detail::jacobianArgumentsValid(model, data, frame, J.cols())) return false;
   J.setZero();
-  addPointJacobian(model, data, frame, point, 1.0, J);
+  return addPointJacobian(model, data, frame, point, 1.0, J);
 }
 
 /// rows += scale * D * J_R(frame), J_R the world-frame rotational Jacobian: the angular
 /// velocity of `frame` projected on the R world directions in the rows of D, accumulated into
 /// `rows` (R x nv) on the columns of the frame's path only. Tasks whose rows are components of
-/// an angular velocity (the attitude tasks) write their Jacobian with it directly.
+/// an angular velocity (the attitude tasks) write their Jacobian with it directly. False (rows
+/// untouched) on misuse or when `rows` has fewer than R rows.
 template <int R>
-inline void addProjectedRotationJacobian(const Model& model, const Data& data, int frame,
+inline bool addProjectedRotationJacobian(const Model& model, const Data& data, int frame,
                                          const Eigen::Matrix<double, R, 3>& D, double scale,
                                          Eigen::Ref<Eigen::MatrixXd> rows) {
+  if (!detail::jacobianArgumentsValid(model, data, frame, rows.cols()) || rows.rows() < R)
+    return false;
   detail::forEachJointOnPath(model, frame, [&](std::size_t u) {
     detail::addProjectedRotationColumn(data, JointPath::describe(model, u), D, scale, rows);
   });
+  return true;
 }
 
-/// addProjectedRotationJacobian over a prepared path (the same sum, without the model).
+/// addProjectedRotationJacobian over a prepared path (the same sum, without the model). False
+/// (rows untouched) for a path of another model or too small an output.
 template <int R>
-inline void addProjectedRotationJacobian(const Data& data, const JointPath& path,
+inline bool addProjectedRotationJacobian(const Data& data, const JointPath& path,
                                          const Eigen::Matrix<double, R, 3>& D, double scale,
                                          Eigen::Ref<Eigen::MatrixXd> rows) {
+  if (!path.fits(data, rows.cols()) || rows.rows() < R) return false;
   for (const JointPath::Joint& joint : path.joints())
     detail::addProjectedRotationColumn(data, joint, D, scale, rows);
+  return true;
 }
 
 /// World-frame rotational Jacobian (3 x nv) of frame `frame`: its angular velocity is J * qdot.
-inline void rotationJacobian(const Model& model, const Data& data, int frame,
+/// False (J untouched) on misuse.
+inline bool rotationJacobian(const Model& model, const Data& data, int frame,
                              Eigen::Ref<Eigen::Matrix3Xd> J) {
+  if (!detail::jacobianArgumentsValid(model, data, frame, J.cols())) return false;
   J.setZero();
   detail::forEachJointOnPath(model, frame, [&](std::size_t u) {
     if (model.jointTypes()[u] == ElementaryJointType::Revolute)
       J.col(model.jointDofs()[u]) += model.mimicMultipliers()[u] * data.joint_axis[u];
   });
+  return true;
 }
 
 /// World-frame 6 x nv Jacobian of frame `frame`'s origin: rows 0-2 linear, rows 3-5 angular.
-inline void frameJacobian(const Model& model, const Data& data, int frame,
+/// False (J untouched) on misuse.
+inline bool frameJacobian(const Model& model, const Data& data, int frame,
                           Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> J) {
+  if (!detail::jacobianArgumentsValid(model, data, frame, J.cols())) return false;
   pointJacobian(model, data, frame, Eigen::Vector3d::Zero(), J.topRows<3>());
   rotationJacobian(model, data, frame, J.bottomRows<3>());
+  return true;
 }
 
 /// Re-expresses a world-frame 3-row Jacobian in a frame with world orientation R: J <- R^T J.
@@ -405,8 +491,15 @@ inline void expressInFrame(const Eigen::Matrix3d& R, Eigen::Ref<Eigen::Matrix3Xd
     J.col(c) = R.transpose() * J.col(c).eval();
 }
 
-/// World position of a point given in frame `frame`'s coordinates.
+/// World position of a point given in frame `frame`'s coordinates; frame -1 is the world (the
+/// point itself). Throws std::out_of_range for any other index outside data's frames.
 inline Eigen::Vector3d framePoint(const Data& data, int frame, const Eigen::Vector3d& point) {
+  if (frame < 0 || static_cast<std::size_t>(frame) >= data.frame_pose.size()) {
+    if (frame == -1) return point;
+    throw std::out_of_range("framePoint: frame index " + std::to_string(frame) +
+                            " is neither -1 (the world) nor one of the " +
+                            std::to_string(data.frame_pose.size()) + " frames");
+  }
   return data.frame_pose[static_cast<std::size_t>(frame)] * point;
 }
 

@@ -3,6 +3,7 @@
 // forward kinematics is a single forward loop. Build one with ModelBuilder or loadUrdfFile().
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -48,6 +49,19 @@ class Model {
  public:
   /// An empty model (no joints, only the world frame). Use ModelBuilder to make real ones.
   Model();
+  /// A copy is the same immutable model and keeps its id(), so that Data, tasks and costs built
+  /// for one work with the other. The target of a move takes the id; the emptied source gets a
+  /// fresh one, so that objects built for the original are foreign to it.
+  Model(const Model&) = default;
+  Model& operator=(const Model&) = default;
+  Model(Model&& other);
+  Model& operator=(Model&& other);
+
+  /// Identifies this model in the process: every construction draws a new value from a global
+  /// counter (never 0). Data, KinematicSubset, tasks and costs remember the id of the model they
+  /// were built for; Solver and the kinematics functions compare it, so that an object of another
+  /// model is reported instead of indexing out of bounds.
+  std::uint64_t id() const { return id_; }
 
   /// Number of position coordinates and of velocity coordinates (equal: Euler-angle floating base).
   int nq() const { return static_cast<int>(dof_names_.size()); }
@@ -101,6 +115,10 @@ class Model {
 
  private:
   friend class ModelBuilder;
+  static std::uint64_t nextId();
+  static Frame worldFrame();
+  void moveFrom(Model& other);
+  std::uint64_t id_;
   ModelSpec spec_;
   std::vector<int> parents_;
   std::vector<ElementaryJointType> joint_types_;
