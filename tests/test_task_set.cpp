@@ -45,6 +45,7 @@ class RecordingInterval : public wbik::Interval {
     task_->setCommand(task_->reference() - gradient);
   }
   void reset() override { task_->setCommand(task_->reference()); }
+  void rollback() override {}
   const Eigen::VectorXd& lastGradient() const { return last_gradient_; }
   int calls() const { return calls_; }
 

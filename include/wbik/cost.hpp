@@ -3,6 +3,7 @@
 // mapped into task intervals (eq. 9); joint-limit avoidance is one, collision distance another.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "wbik/data.hpp"
@@ -26,6 +27,15 @@ class Cost {
     (void)frames;
     return false;
   }
+  /// Model::id() of the model the cost was built for, 0 when it does not say (costs of your own
+  /// may call setModel()). The solver refuses a cost of another model at construction.
+  std::uint64_t modelId() const { return model_id_; }
+
+ protected:
+  void setModel(const Model& model) { model_id_ = model.id(); }
+
+ private:
+  std::uint64_t model_id_ = 0;
 };
 
 }  // namespace wbik

@@ -18,6 +18,11 @@ class Interval {
   /// by -step_width * gradient (eq. 10 or 11), clips it (eq. 12-13) and sets the task's command.
   /// Must not allocate or throw.
   virtual void apply(const Eigen::Ref<const Eigen::VectorXd>& task_gradient) = 0;
+  /// Undoes the last apply(): the state is again what it was before it. The solver calls it
+  /// (once, and only after an apply() of the same step) when it rejects the step, so that a
+  /// rejected step moves no interval. The task's command is put back by Task::rollback().
+  /// Must not allocate or throw.
+  virtual void rollback() = 0;
   /// Forgets the displacement: the command is the reference again.
   virtual void reset() = 0;
 };

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "wbik/cost.hpp"
@@ -20,6 +21,7 @@ class JointLimitCost : public Cost {
         upper_span_(model.upperLimits() - model.zeroPoints()),
         lower_span_(model.zeroPoints() - model.lowerLimits()),
         weight_(Eigen::VectorXd::Ones(model.nv())) {
+    setModel(model);
     for (int i = 0; i < model.nv(); ++i)
       if (!model.bounded()[static_cast<std::size_t>(i)]) weight_[i] = 0.0;
     updateSlopes();
@@ -35,7 +37,9 @@ class JointLimitCost : public Cost {
   const Eigen::VectorXd& weights() const { return weight_; }
 
   /// H = 1/2 sum_i w_i ((q_i - q0_i) / (q_lim,i - q0_i))^2, q_lim the limit on q_i's side (eq. 4).
+  /// Throws std::invalid_argument unless q has nv entries.
   double value(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+    checkSize(q.size(), q.size());
     double h = 0.0;
     for (Eigen::Index i = 0; i < q.size(); ++i) {
       const double s = normalisedDeviation(i, q[i]);
@@ -45,8 +49,10 @@ class JointLimitCost : public Cost {
   }
 
   /// dH/dq_i = w_i (q_i - q0_i) / (q_lim,i - q0_i)^2. Eq. 4 prints the denominator unsquared; the
-  /// square is what makes this the gradient of the cost the paper describes.
+  /// square is what makes this the gradient of the cost the paper describes. Throws
+  /// std::invalid_argument unless q and g have nv entries (two compares; the solver's calls fit).
   void gradient(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> g) const {
+    checkSize(q.size(), g.size());
     for (Eigen::Index i = 0; i < q.size(); ++i) {
       // Branch-free: which side a joint is on is not predictable from one call to the next.
       const double deviation = q[i] - zero_[i];
@@ -67,6 +73,12 @@ class JointLimitCost : public Cost {
   bool framesRead(std::vector<int>&) const override { return true; }
 
  private:
+  void checkSize(Eigen::Index q_size, Eigen::Index g_size) const {
+    if (q_size != zero_.size() || g_size != zero_.size())
+      throw std::invalid_argument("JointLimitCost: q and the gradient need " +
+                                  std::to_string(zero_.size()) + " entries, got " +
+                                  std::to_string(q_size) + " and " + std::to_string(g_size));
+  }
   double normalisedDeviation(Eigen::Index i, double qi) const {
     const double span = qi >= zero_[i] ? upper_span_[i] : lower_span_[i];
     return span > 0.0 ? (qi - zero_[i]) / span : 0.0;

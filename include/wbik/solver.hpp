@@ -3,7 +3,9 @@
 //   qdot = J# xdot - alpha N W^-1 (dH/dq)^T,  J# = W^-1 J^T (J W^-1 J^T)^-1,  N = E - J# J,
 // with held-out coordinates treated as an external disturbance, damping near singularities and
 // the displacement intervals of Section IV. Sizes are fixed at construction; step() and solve()
-// do not allocate, throw or print.
+// do not allocate, throw or print. A step is a transaction: it returns Ok with a finite q, or a
+// failure code with q, the intervals, the task commands and held axes and the solver's warm
+// start as they were (docs/reliability.md).
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -51,7 +53,10 @@ enum class StepCode {
   InvalidVelocity,       // held-out velocities have the wrong size or a non-finite entry
   SizeMismatch,          // solve(): J, xdot or the gradient do not fit the solver
   TaskSetChanged,        // tasks were added after the solver was built: more rows than it holds
-  NumericalFailure,      // the task Jacobian is not finite (a task produced NaN); q is unchanged
+  NumericalFailure,      // the task Jacobian or error is not finite (a task produced NaN)
+  InvalidGradient,       // the cost's gradient is not finite at q
+  NonFiniteVelocity,     // q-dot, or q + dt q-dot, cannot be represented (dt tiny, targets huge)
+  ForeignData,           // step(): `data` was built for another model than the solver's
 };
 
 inline const char* toString(StepCode code) {
@@ -71,7 +76,13 @@ inline const char* toString(StepCode code) {
     case StepCode::TaskSetChanged:
       return "task set has more rows than when the solver was built";
     case StepCode::NumericalFailure:
-      return "numerical failure: the task Jacobian is not finite";
+      return "numerical failure: the task Jacobian or error is not finite";
+    case StepCode::InvalidGradient:
+      return "the cost gradient is not finite";
+    case StepCode::NonFiniteVelocity:
+      return "the joint velocity or the integrated configuration is not finite";
+    case StepCode::ForeignData:
+      return "the Data was built for another model";
   }
   return "?";
 }
@@ -92,8 +103,15 @@ struct SolverStatus {
 
 class Solver {
  public:
+  /// Largest and smallest entry setInverseWeights() accepts: beyond them J W^-1 J^T of a
+  /// robot-sized Jacobian loses its digits or overflows.
+  static constexpr double kMinInverseWeight = 1e-9;
+  static constexpr double kMaxInverseWeight = 1e9;
+
   /// `cost` may be null (no null-space motion, intervals stay at their reference); the model,
-  /// task set and cost must outlive the solver.
+  /// task set and cost must outlive the solver (temporaries do not compile). Throws ModelError
+  /// when a task or the cost was built for another model (Model::id()), and
+  /// std::invalid_argument for bad options.
   Solver(const Model& model, TaskSet& tasks, const Cost* cost, SolverOptions options = {})
       : model_(model),
         tasks_(tasks),
@@ -135,11 +153,16 @@ class Solver {
     task_gradient_.setZero(m);
     work_m_.setZero(m);
     power_vector_ = Eigen::VectorXd::Ones(m).normalized();
+    saved_power_vector_ = power_vector_;
     weighted_task_gradient_.setZero(m);
     gradient_.setZero(nv);
     qdot_.setZero(nv);
     held_velocity_.setZero(nv);
   }
+
+  Solver(Model&&, TaskSet&, const Cost*, SolverOptions = {}) = delete;
+  Solver(const Model&, TaskSet&&, const Cost*, SolverOptions = {}) = delete;
+  Solver(Model&&, TaskSet&&, const Cost*, SolverOptions = {}) = delete;
 
   const SolverOptions& options() const { return options_; }
   /// Between steps; throws std::invalid_argument (and keeps the old options) on bad values.
@@ -161,20 +184,27 @@ class Solver {
   bool heldOut(int dof) const { return held_out_.at(static_cast<std::size_t>(dof)); }
 
   /// The diagonal of W^-1 (default: each coordinate's work range upper - lower, so that joints
-  /// contribute according to their range). Entries must be finite and > 0.
+  /// contribute according to their range). Throws std::invalid_argument (keeping the old
+  /// weights) unless there are nv entries in [kMinInverseWeight, kMaxInverseWeight].
   void setInverseWeights(const Eigen::Ref<const Eigen::VectorXd>& inverse_weights) {
-    if (inverse_weights.size() != model_.nv() || !inverse_weights.allFinite() ||
-        (inverse_weights.array() <= 0.0).any())
-      throw std::invalid_argument("Solver: inverse weights must be nv finite values > 0");
+    if (inverse_weights.size() != model_.nv() ||
+        !(inverse_weights.array() >= kMinInverseWeight).all() ||
+        !(inverse_weights.array() <= kMaxInverseWeight).all())
+      throw std::invalid_argument("Solver: inverse weights must be nv values in [" +
+                                  std::to_string(kMinInverseWeight) + ", " +
+                                  std::to_string(kMaxInverseWeight) + "]");
     inverse_weight_ = inverse_weights;
     updateActiveColumns();
   }
   const Eigen::VectorXd& inverseWeights() const { return inverse_weight_; }
 
   /// One closed-loop step at 1/dt: forward kinematics at q, task errors, intervals, the joint
-  /// velocity (eq. 2), velocity clamping, integration and position clamping. `q` is changed
-  /// only when the returned status is ok. Of the poses in `data`, only those the tasks and the
-  /// cost read are updated (kinematicSubset()); call forwardKinematics() for the others.
+  /// velocity (eq. 2), velocity clamping, integration and position clamping. A transaction:
+  /// when the returned status is not ok, q, the intervals, the task commands and held axes and
+  /// the warm start are as before the call (`data`, the tasks' cached values and the buffers
+  /// below describe the rejected attempt, at the unchanged q). Of the poses in `data`, only
+  /// those the tasks and the cost read are updated (kinematicSubset()); call
+  /// forwardKinematics() for the others.
   SolverStatus step(Data& data, Eigen::Ref<Eigen::VectorXd> q, double dt) {
     return step(data, q, dt, Eigen::VectorXd::Map(held_velocity_.data(), 0));
   }
@@ -185,6 +215,7 @@ class Solver {
                     const Eigen::Ref<const Eigen::VectorXd>& held_out_velocity) {
     SolverStatus status;
     const int nv = model_.nv();
+    if (!data.isFor(model_)) return fail(status, StepCode::ForeignData);
     if (q.size() != nv || !detail::allFinite(q.data(), nv))
       return fail(status, StepCode::InvalidConfiguration);
     if (!(dt > 0.0) || !std::isfinite(dt)) return fail(status, StepCode::InvalidTimeStep);
@@ -201,8 +232,10 @@ class Solver {
     }
 
     forwardKinematics(model_, data, q, kinematics_);
+    // From here on a failure goes through reject(), which undoes what the step changed.
     tasks_.resetCommands();
     const int m = tasks_.update(model_, data, jacobian_);
+    tasks_.checkColumnsWritten(jacobian_.topRows(m));  // checked builds only
     status.task_rows = m;
     if (cost_) {
       cost_->gradient(model_, data, q, gradient_);
@@ -211,7 +244,7 @@ class Solver {
     }
 
     if (!factorize(m, gradient_, status, step_columns_))
-      return fail(status, StepCode::NumericalFailure);
+      return reject(status, StepCode::NumericalFailure);
 
     if (cost_ && tasks_.hasIntervals()) {
       // Eq. 9: dH/dx = grad(H)^T J#, i.e. (J#)^T grad(H) = (J W^-1 J^T)^-1 J W^-1 grad(H).
@@ -221,12 +254,14 @@ class Solver {
     }
 
     tasks_.error(task_error_.head(m));
-    if (!detail::allFinite(task_error_.data(), m)) return fail(status, StepCode::NumericalFailure);
+    if (!detail::allFinite(task_error_.data(), m))
+      return reject(status, StepCode::NumericalFailure);
     task_velocity_.head(m) = (options_.gain / dt) * task_error_.head(m);
     // Held-out motion disturbs the tasks; the IK compensates it (Section II.B).
     if (moving_held) {
       for (int c : held_columns_) {
-        if (!jacobian_.col(c).head(m).allFinite()) return fail(status, StepCode::NumericalFailure);
+        if (!jacobian_.col(c).head(m).allFinite())
+          return reject(status, StepCode::NumericalFailure);
         task_velocity_.head(m) -= held_velocity_[c] * jacobian_.col(c).head(m);
       }
     }
@@ -235,6 +270,13 @@ class Solver {
       qdot_[c] = held_velocity_[c];
 
     if (options_.clamp_velocity) status.velocity_clamped = clampVelocity(qdot_);
+    // One pass covers q-dot and the cost gradient too: a non-finite entry of either reaches
+    // q + dt q-dot (held-out entries of the gradient are not used).
+    if (!detail::allFiniteAfterStep(q.data(), qdot_.data(), dt, nv))
+      return reject(status,
+                    gradientFinite() ? StepCode::NonFiniteVelocity : StepCode::InvalidGradient);
+    tasks_.commit();
+    saved_power_rows_ = 0;
     if (options_.clamp_position) {
       status.position_clamped = detail::integrateClamped(
           q.data(), qdot_.data(), dt, clamp_lower_.data(), clamp_upper_.data(), nv);
@@ -257,13 +299,17 @@ class Solver {
     if (m > capacity_ || J.cols() != nv || xdot.size() != m || gradient.size() != nv ||
         qdot.size() != nv)
       return fail(status, StepCode::SizeMismatch);
-    if (!J.allFinite() || !xdot.allFinite() || !gradient.allFinite())
-      return fail(status, StepCode::InvalidReference);
+    if (!J.allFinite()) return fail(status, StepCode::NumericalFailure);
+    if (!xdot.allFinite()) return fail(status, StepCode::InvalidReference);
+    if (!gradient.allFinite()) return fail(status, StepCode::InvalidGradient);
     status.task_rows = m;
     jacobian_.topRows(m) = J;
     softness_.head(m).setZero();
-    if (!factorize(m, gradient, status, solve_columns_, false))
+    if (!factorize(m, gradient, status, solve_columns_, false)) {
+      restoreWarmStart();
       return fail(status, StepCode::NumericalFailure);
+    }
+    saved_power_rows_ = 0;
     task_velocity_.head(m) = xdot;
     jointVelocity(m, task_velocity_, gradient, qdot, solve_columns_);
     return status;
@@ -313,7 +359,12 @@ class Solver {
     return written;
   }
 
-  static KinematicSubset readSubset(const Model& model, const TaskSet& tasks, const Cost* cost) {
+  // Runs first among the constructor's checks (it initialises the first member that reads the
+  // tasks): a task or cost of another model must be reported before its indices are used.
+  static KinematicSubset readSubset(const Model& model, TaskSet& tasks, const Cost* cost) {
+    if (cost != nullptr && cost->modelId() != 0 && cost->modelId() != model.id())
+      throw ModelError("Solver: the cost was built for another model than the solver's");
+    tasks.checkModel(model);
     std::vector<int> frames;
     const bool known = tasks.framesRead(frames) && (!cost || cost->framesRead(frames));
     return known ? KinematicSubset(model, frames) : KinematicSubset(model);
@@ -329,6 +380,26 @@ class Solver {
   SolverStatus fail(SolverStatus& status, StepCode code) const {
     status.code = code;
     return status;
+  }
+
+  // A failure after the step began to change state: the tasks and intervals roll back, the warm
+  // start of the inverse iteration returns to its value before the step.
+  SolverStatus reject(SolverStatus& status, StepCode code) {
+    tasks_.rollback();
+    restoreWarmStart();
+    return fail(status, code);
+  }
+  void restoreWarmStart() {
+    if (saved_power_rows_ > 0)
+      power_vector_.head(saved_power_rows_) = saved_power_vector_.head(saved_power_rows_);
+    saved_power_rows_ = 0;
+  }
+
+  // Of the columns the gradient enters (all but the held-out ones).
+  bool gradientFinite() const {
+    for (int c = 0; c < model_.nv(); ++c)
+      if (!held_out_[static_cast<std::size_t>(c)] && !std::isfinite(gradient_[c])) return false;
+    return true;
   }
 
   // W^-1 with held-out coordinates removed from the inversion (their weight is zero), the
@@ -405,6 +476,10 @@ class Solver {
             lambda_min, 1.0 / detail::traceOfInverse(m, factor_.data(), inverse_diagonal_.data(),
                                                      inverse_factor_.data()));
       if (lambda_min < t * t) {
+        if (saved_power_rows_ == 0) {
+          saved_power_vector_.head(m) = power_vector_.head(m);
+          saved_power_rows_ = m;
+        }
         auto v = power_vector_.head(m);
         if (!(v.norm() > 0.5)) v.setConstant(1.0 / std::sqrt(static_cast<double>(m)));
         for (int k = 0; k < 3; ++k) {
@@ -512,6 +587,8 @@ class Solver {
   // capacity^2 entries each; the first m^2 hold the packed m x m matrices of the current step.
   Eigen::VectorXd system_, factor_, inverse_factor_, inverse_diagonal_;
   Eigen::VectorXd softness_, task_error_, task_velocity_, task_gradient_, work_m_, power_vector_;
+  Eigen::VectorXd saved_power_vector_;  // power_vector_ before the step, for reject()
+  int saved_power_rows_ = 0;            // entries of it to restore; 0: nothing changed
   Eigen::VectorXd weighted_task_gradient_;
   Eigen::VectorXd gradient_, qdot_, held_velocity_;
 };

@@ -2,6 +2,7 @@
 // What every task descriptor provides to the solver. One class per task type under wbik/tasks/.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -62,9 +63,26 @@ class Task {
   virtual bool referenceIsValid() const = 0;
 
   /// Called by the solver at the start of each step, before any interval: command := reference.
+  /// It opens the step's transaction: a task keeps what rollback() needs to return to the state
+  /// it had before this call.
   virtual void resetCommand() = 0;
 
+  /// Called by the solver when it rejects a step after resetCommand(): puts back every state the
+  /// step changed and a later step reads (the command, a held axis), as it was before
+  /// resetCommand(). The caches of update() (value, current axis) stay those of the rejected
+  /// step. The default does nothing: right for a task whose command is always its reference.
+  /// Must not allocate or throw.
+  virtual void rollback() {}
+
+  /// Model::id() of the model the task was built for, 0 when the task does not say (tasks of
+  /// your own may call setModel() in their constructor). The solver refuses a task of another
+  /// model at construction.
+  std::uint64_t modelId() const { return model_id_; }
+
  protected:
+  /// Records the model the task's indices refer to.
+  void setModel(const Model& model) { model_id_ = model.id(); }
+
   /// For a task that depends on q only through the poses of the frames it reads: the
   /// coordinates of the joints on those frames' paths to the root (false when framesRead is).
   bool columnsOfFramesRead(const Model& model, std::vector<int>& columns) const {
@@ -80,6 +98,7 @@ class Task {
   std::string name_;
   int dim_;
   bool active_ = true;
+  std::uint64_t model_id_ = 0;
 };
 
 /// A task whose command is a vector `x_cmd` (positions, angles, joint values, ...): the first
@@ -91,16 +110,34 @@ class VectorTask : public Task {
       : Task(std::move(name), dim),
         reference_(Eigen::VectorXd::Zero(command_size)),
         command_(Eigen::VectorXd::Zero(command_size)),
+        previous_command_(Eigen::VectorXd::Zero(command_size)),
         value_(Eigen::VectorXd::Zero(command_size)) {}
 
   int commandSize() const { return static_cast<int>(reference_.size()); }
-  /// The user's target x_ref. Throws std::invalid_argument on a size mismatch; a non-finite value
-  /// is stored and makes the next step report InvalidReference.
-  void setReference(const Eigen::Ref<const Eigen::VectorXd>& reference);
+  /// The user's target x_ref: any Eigen vector or expression of commandSize() entries
+  /// (Eigen::Vector3d, VectorXd::Constant(1, x), a block, ...), copied without a temporary, so
+  /// that setting it every step does not allocate. Throws std::invalid_argument on a size
+  /// mismatch; a non-finite value is stored and makes the next step report InvalidReference.
+  template <typename Derived>
+  void setReference(const Eigen::MatrixBase<Derived>& reference) {
+    checkCommandSize(reference.rows(), reference.cols(), "reference");
+    reference_ = reference;
+  }
+  /// For a task with a 1-D command (an angle, one joint): the same without building a vector.
+  void setReference(double reference) {
+    checkCommandSize(1, 1, "reference");
+    reference_[0] = reference;
+  }
   const Eigen::VectorXd& reference() const { return reference_; }
-  /// x_cmd = x_ref + x_disp, what the error is measured against.
+  /// x_cmd = x_ref + x_disp, what the error is measured against. Intervals set it each step;
+  /// setCommand() takes any vector expression of commandSize() entries (size-checked as
+  /// setReference, and copied without a temporary).
   const Eigen::VectorXd& command() const { return command_; }
-  void setCommand(const Eigen::Ref<const Eigen::VectorXd>& command) { command_ = command; }
+  template <typename Derived>
+  void setCommand(const Eigen::MatrixBase<Derived>& command) {
+    checkCommandSize(command.rows(), command.cols(), "command");
+    command_ = command;
+  }
   /// The value x cached by the last update().
   const Eigen::VectorXd& value() const { return value_; }
 
@@ -108,10 +145,22 @@ class VectorTask : public Task {
   bool referenceIsValid() const override {
     return detail::allFinite(reference_.data(), reference_.size());
   }
-  void resetCommand() override { command_ = reference_; }
+  /// Keeps the command it replaces for rollback(); a swap of two pointers, no copy.
+  void resetCommand() override {
+    previous_command_.swap(command_);
+    command_ = reference_;
+  }
+  void rollback() override { command_.swap(previous_command_); }
 
  protected:
-  Eigen::VectorXd reference_, command_, value_;
+  void checkCommandSize(Eigen::Index rows, Eigen::Index cols, const char* what) const {
+    if (cols != 1 || rows != reference_.size())
+      throw std::invalid_argument("task '" + name() + "': " + what + " has " +
+                                  std::to_string(rows * cols) + " entries, expected " +
+                                  std::to_string(reference_.size()));
+  }
+
+  Eigen::VectorXd reference_, command_, previous_command_, value_;
 };
 
 /// A task whose command is a unit axis (the 2-D attitude, eq. 8): rows are the x and y
@@ -135,22 +184,19 @@ class AxisTask : public Task {
   bool referenceIsValid() const override {
     return detail::allFinite(reference_.data(), reference_.size());
   }
-  void resetCommand() override { command_ = reference_; }
+  void resetCommand() override {
+    previous_command_ = command_;
+    command_ = reference_;
+  }
+  void rollback() override { command_ = previous_command_; }
 
  protected:
   Eigen::Vector3d reference_ = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d command_ = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d previous_command_ = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d current_ = Eigen::Vector3d::UnitZ();
   Eigen::Matrix3d aux_ = Eigen::Matrix3d::Identity();
 };
-
-inline void VectorTask::setReference(const Eigen::Ref<const Eigen::VectorXd>& reference) {
-  if (reference.size() != reference_.size())
-    throw std::invalid_argument("task '" + name() + "': reference has " +
-                                std::to_string(reference.size()) + " entries, expected " +
-                                std::to_string(reference_.size()));
-  reference_ = reference;
-}
 
 inline void VectorTask::error(Eigen::Ref<Eigen::VectorXd> error) const {
   error.head(commandSize()) = command_ - value_;

@@ -2,12 +2,27 @@
 // Several tasks stacked into one task vector and one Jacobian (the pouring task: 3 + 1 + 2 rows),
 // each optionally with a displacement interval. Tasks write straight into the stacked storage.
 
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
+#include "wbik/errors.hpp"
 #include "wbik/interval.hpp"
 #include "wbik/task.hpp"
+
+// WBIK_CHECKED turns on checks that cost time on the hot path and abort with a message when a
+// task breaks its contract (Task::columnsWritten). On by default in builds without NDEBUG
+// (Debug, the sanitizer presets); define WBIK_CHECKED=0 or 1 to choose.
+#ifndef WBIK_CHECKED
+#ifdef NDEBUG
+#define WBIK_CHECKED 0
+#else
+#define WBIK_CHECKED 1
+#endif
+#endif
 
 namespace wbik {
 
@@ -20,7 +35,7 @@ class TaskSet {
   T& add(Args&&... args) {
     auto task = std::make_unique<T>(std::forward<Args>(args)...);
     T& ref = *task;
-    entries_.push_back(Entry{std::move(task), nullptr, 0});
+    entries_.push_back(Entry{std::move(task), nullptr, 0, {}});
     max_dim_ += ref.dim();
     return ref;
   }
@@ -47,8 +62,14 @@ class TaskSet {
   int maxDim() const { return max_dim_; }
   /// Rows of the active tasks, as stacked by the last update().
   int activeDim() const { return active_dim_; }
-  /// First row of task i in the stacked vector (valid for active tasks after update()).
-  int rowOffset(int i) const { return entries_[static_cast<std::size_t>(i)].row; }
+  /// First row of task i in the stacked vector (valid for active tasks after update()). Throws
+  /// std::out_of_range for i outside [0, numTasks()).
+  int rowOffset(int i) const {
+    if (i < 0 || i >= numTasks())
+      throw std::out_of_range("TaskSet::rowOffset: task index " + std::to_string(i) +
+                              " outside [0, " + std::to_string(numTasks()) + ")");
+    return entries_[static_cast<std::size_t>(i)].row;
+  }
 
   /// Appends the frames the tasks read (Task::framesRead); false when one of them may read any.
   bool framesRead(std::vector<int>& frames) const {
@@ -67,6 +88,66 @@ class TaskSet {
     return known;
   }
 
+  /// Set-up check of a solver: throws ModelError naming the first task that was built for
+  /// another model than `model`, or that reads a frame or writes a column `model` does not have
+  /// (e.g. a frame added by ModelBuilder(model).addFrame(...) to a copy). In checked builds it
+  /// also records each task's declared columns for checkColumnsWritten().
+  void checkModel(const Model& model) {
+    for (Entry& e : entries_) {
+      const Task& t = *e.task;
+      const std::string prefix = "task '" + t.name() + "'";
+      if (t.modelId() != 0 && t.modelId() != model.id())
+        throw ModelError(prefix +
+                         " was built for another model than the solver's; build tasks, costs, "
+                         "Data and the solver on the same Model object (or copies of it)");
+      std::vector<int> frames, columns;
+      if (t.framesRead(frames))
+        for (int f : frames)
+          if (f < -1 || f >= model.numFrames())
+            throw ModelError(prefix + " reads frame index " + std::to_string(f) +
+                             ", which the solver's model (with " +
+                             std::to_string(model.numFrames()) +
+                             " frames) does not have: it was built for another model");
+      const bool known = t.columnsWritten(model, columns);
+      for (int c : columns)
+        if (c < 0 || c >= model.nv())
+          throw ModelError(prefix + " declares column " + std::to_string(c) +
+                           ", which the solver's model (nv = " + std::to_string(model.nv()) +
+                           ") does not have: it was built for another model");
+#if WBIK_CHECKED
+      e.declared.assign(static_cast<std::size_t>(model.nv()), !known);
+      for (int c : columns)
+        e.declared[static_cast<std::size_t>(c)] = true;
+#else
+      (void)known;
+#endif
+    }
+  }
+
+  /// Checked builds: aborts with a message when a task's rows from the last update() are
+  /// non-zero in a column its columnsWritten() left out, which would make the solver silently
+  /// wrong. Needs checkModel() first (tasks added later are skipped). Elsewhere: nothing.
+  void checkColumnsWritten(const Eigen::Ref<const Eigen::MatrixXd>& jacobian) const {
+#if WBIK_CHECKED
+    for (const Entry& e : entries_) {
+      if (!e.task->active() || e.declared.empty()) continue;
+      for (Eigen::Index c = 0; c < jacobian.cols(); ++c) {
+        if (e.declared[static_cast<std::size_t>(c)]) continue;
+        for (int r = 0; r < e.task->dim(); ++r) {
+          if (jacobian(e.row + r, c) == 0.0) continue;
+          std::fprintf(stderr,
+                       "wbik: task '%s' wrote %g into column %ld of its row %d, a column its "
+                       "columnsWritten() does not declare\n",
+                       e.task->name().c_str(), jacobian(e.row + r, c), static_cast<long>(c), r);
+          std::abort();
+        }
+      }
+    }
+#else
+    (void)jacobian;
+#endif
+  }
+
   // ---- hot path, used by the solver; none of these allocate ----
 
   bool referencesValid() const {
@@ -74,10 +155,13 @@ class TaskSet {
       if (e.task->active() && !e.task->referenceIsValid()) return false;
     return true;
   }
-  /// command := reference for every task (before intervals displace some of them).
+  /// command := reference for every task (before intervals displace some of them). Opens the
+  /// step's transaction: rollback() returns every task and interval to the state before this.
   void resetCommands() {
     for (Entry& e : entries_)
       e.task->resetCommand();
+    commands_reset_ = true;
+    intervals_applied_ = false;
   }
   /// Evaluates every active task into the top activeDim() rows of `jacobian`; returns activeDim().
   int update(const Model& model, const Data& data, Eigen::Ref<Eigen::MatrixXd> jacobian) {
@@ -110,6 +194,23 @@ class TaskSet {
     for (Entry& e : entries_)
       if (e.task->active() && e.interval)
         e.interval->apply(task_gradient.segment(e.row, e.task->dim()));
+    intervals_applied_ = true;
+  }
+  /// The step succeeded: what resetCommands() and applyIntervals() did stays.
+  void commit() {
+    commands_reset_ = intervals_applied_ = false;
+  }
+  /// The step was rejected: undoes applyIntervals() and resetCommands() of this step (Interval::
+  /// rollback, Task::rollback), so that a rejected step leaves every command, displacement and
+  /// held axis as it was. Nothing happens when no step is open.
+  void rollback() {
+    if (intervals_applied_)
+      for (Entry& e : entries_)
+        if (e.task->active() && e.interval) e.interval->rollback();
+    if (commands_reset_)
+      for (Entry& e : entries_)
+        e.task->rollback();
+    commit();
   }
 
  private:
@@ -117,17 +218,21 @@ class TaskSet {
     std::unique_ptr<Task> task;
     std::unique_ptr<Interval> interval;
     int row;
+    std::vector<bool> declared = {};  // checked builds: the columns columnsWritten() declares
   };
   Entry& find(const Task& task) {
     for (Entry& e : entries_)
       if (e.task.get() == &task) return e;
     throw std::invalid_argument("task '" + task.name() + "' does not belong to this task set");
   }
-  const Entry& find(const Task& task) const { return const_cast<TaskSet*>(this)->find(task); }
+  const Entry& find(const Task& task) const {
+    return const_cast<TaskSet*>(this)->find(task);
+  }
 
   std::vector<Entry> entries_;
   int max_dim_ = 0;
   int active_dim_ = 0;
+  bool commands_reset_ = false, intervals_applied_ = false;
 };
 
 }  // namespace wbik

@@ -56,6 +56,7 @@ class AnyColumnsTask : public wbik::Task {
   bool framesRead(std::vector<int>& frames) const override { return inner_->framesRead(frames); }
   bool referenceIsValid() const override { return inner_->referenceIsValid(); }
   void resetCommand() override { inner_->resetCommand(); }
+  void rollback() override { inner_->rollback(); }
   wbik::Task& inner() { return *inner_; }
 
  private:

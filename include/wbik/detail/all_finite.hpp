@@ -24,5 +24,19 @@ inline bool allFinite(const double* x, Eigen::Index n) {
   return (s0 + s1) + (s2 + s3) == 0.0;
 }
 
+/// True when q_i + dt qdot_i is finite for every i: the step from q along qdot is representable
+/// (a NaN or infinite qdot_i makes it fail for a finite q_i and dt > 0).
+inline bool allFiniteAfterStep(const double* q, const double* qdot, double dt, Eigen::Index n) {
+  double s0 = 0.0, s1 = 0.0;
+  Eigen::Index i = 0;
+  for (; i + 2 <= n; i += 2) {
+    s0 += (q[i] + dt * qdot[i]) * 0.0;
+    s1 += (q[i + 1] + dt * qdot[i + 1]) * 0.0;
+  }
+  for (; i < n; ++i)
+    s0 += (q[i] + dt * qdot[i]) * 0.0;
+  return s0 + s1 == 0.0;
+}
+
 }  // namespace detail
 }  // namespace wbik

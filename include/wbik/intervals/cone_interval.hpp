@@ -35,13 +35,16 @@ class ConeInterval : public DisplacementInterval {
   }
 
   /// One step of eq. 11-13 with `task_gradient` = (dH/dw_x, dH/dw_y). Follows a moved reference
-  /// first. A non-finite gradient moves nothing. Does nothing before bind(). No allocation.
+  /// first. A non-finite gradient, or one with fewer than two entries, moves nothing. Does
+  /// nothing before bind(). No allocation.
   void apply(const Eigen::Ref<const Eigen::VectorXd>& task_gradient) override {
     if (task_ == nullptr) return;
+    previous_reference_ = reference_;
+    previous_command_ = command_;
     followReference();
     if (max_angle_ == 0.0) {
       command_ = reference_;
-    } else {
+    } else if (task_gradient.size() >= 2) {
       // Eq. 11: (dH/dw_x, dH/dw_y, 0) lives in the auxiliary frame; its rows x, y are the world
       // directions of the task's rows.
       const Eigen::Matrix3d& aux = task_->auxiliaryRotation();
@@ -59,6 +62,12 @@ class ConeInterval : public DisplacementInterval {
       clip(previous, step);
     }
     task_->setCommandAxis(command_);
+  }
+
+  /// The angle cache needs no undoing: it is keyed by the axes it was measured for.
+  void rollback() override {
+    reference_ = previous_reference_;
+    command_ = previous_command_;
   }
 
   /// a_cmd = a_ref again; the task's command is its reference.
@@ -158,6 +167,8 @@ class ConeInterval : public DisplacementInterval {
   Eigen::Vector3d angle_reference_ = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d reference_ = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d command_ = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d previous_reference_ = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d previous_command_ = Eigen::Vector3d::UnitZ();
 };
 
 }  // namespace wbik

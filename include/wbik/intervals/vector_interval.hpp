@@ -31,30 +31,43 @@ class VectorInterval : public DisplacementInterval {
                                   std::to_string(vector_task->commandSize()) + " values");
     task_ = vector_task;
     displacement_ = Eigen::VectorXd::Zero(shapeSize());
+    previous_displacement_ = Eigen::VectorXd::Zero(shapeSize());
     step_ = Eigen::VectorXd::Zero(shapeSize());
     command_ = Eigen::VectorXd::Zero(shapeSize());
   }
 
   /// One step of eq. 10 on the first commandSize() entries of `task_gradient`. A non-finite
-  /// gradient moves nothing. Does nothing before bind(). No allocation, no throw.
+  /// gradient, or one with fewer entries than the command, moves nothing. Does nothing before
+  /// bind(). No allocation, no throw.
   void apply(const Eigen::Ref<const Eigen::VectorXd>& task_gradient) override {
     if (task_ == nullptr) return;
-    step_ = -stepWidth() * task_gradient.head(step_.size());  // eq. 10
-    if (!detail::allFinite(step_.data(), step_.size())) step_.setZero();
-    if (slowDownBand() > 0.0) slowDown(displacement_, step_);
+    // The displacement before the step is kept for rollback(): a swap of two pointers.
+    previous_displacement_.swap(displacement_);
+    if (task_gradient.size() >= step_.size()) {
+      step_ = -stepWidth() * task_gradient.head(step_.size());  // eq. 10
+      if (!detail::allFinite(step_.data(), step_.size())) step_.setZero();
+    } else {
+      step_.setZero();
+    }
+    if (slowDownBand() > 0.0) slowDown(previous_displacement_, step_);
     if (maxStep() < std::numeric_limits<double>::infinity()) {  // no square root otherwise
       const double length = step_.norm();
       if (length > maxStep()) step_ *= maxStep() / length;
     }
-    displacement_ += step_;
+    displacement_ = previous_displacement_ + step_;
     clip(displacement_);
     writeCommand();
+  }
+
+  void rollback() override {
+    if (task_ != nullptr) displacement_.swap(previous_displacement_);
   }
 
   /// Zero displacement; the task's command is its reference again.
   void reset() override {
     if (task_ == nullptr) return;
     displacement_.setZero();
+    previous_displacement_.setZero();
     writeCommand();
   }
 
@@ -76,7 +89,10 @@ class VectorInterval : public DisplacementInterval {
   bool isBound() const { return task_ != nullptr; }
   /// For setters that change the shape: the displacement is inside the new shape at once.
   void clipDisplacement() {
-    if (task_ != nullptr) clip(displacement_);
+    if (task_ != nullptr) {
+      clip(displacement_);
+      previous_displacement_ = displacement_;
+    }
   }
 
  private:
@@ -90,7 +106,7 @@ class VectorInterval : public DisplacementInterval {
   }
 
   VectorTask* task_ = nullptr;
-  Eigen::VectorXd displacement_, step_, command_;
+  Eigen::VectorXd displacement_, previous_displacement_, step_, command_;
 };
 
 }  // namespace wbik

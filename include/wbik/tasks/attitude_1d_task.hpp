@@ -82,6 +82,18 @@ class Attitude1DTask : public VectorTask {
   /// from the initial tilt axis inside a pole zone). For a jump to an unrelated configuration.
   void resetHeldAxis() { has_held_axis_ = false; }
 
+  /// Also keeps the held axis, which update() may re-seed, for rollback().
+  void resetCommand() override {
+    VectorTask::resetCommand();
+    previous_has_held_axis_ = has_held_axis_;
+    previous_held_axis_local_ = held_axis_local_;
+  }
+  void rollback() override {
+    VectorTask::rollback();
+    has_held_axis_ = previous_has_held_axis_;
+    held_axis_local_ = previous_held_axis_local_;
+  }
+
   int frame() const { return frame_; }
   /// The frame e is attached to, -1 for the world.
   int referenceFrame() const { return reference_direction_.frame; }
@@ -130,8 +142,9 @@ class Attitude1DTask : public VectorTask {
   Attitude1DOptions options_;
   JointPath path_, reference_path_;  // of the task frame and of e's frame (empty: world)
 
-  bool has_held_axis_ = false;
+  bool has_held_axis_ = false, previous_has_held_axis_ = false;
   Eigen::Vector3d held_axis_local_ = Eigen::Vector3d::UnitX();  // h in the reference frame
+  Eigen::Vector3d previous_held_axis_local_ = Eigen::Vector3d::UnitX();
   Eigen::Vector3d held_axis_ = Eigen::Vector3d::UnitX();
   Eigen::Vector3d tilt_axis_ = Eigen::Vector3d::UnitX();
   Eigen::Vector3d current_axis_ = Eigen::Vector3d::UnitZ();
@@ -152,6 +165,7 @@ inline Attitude1DTask::Attitude1DTask(const Model& model, std::string_view frame
           model, reference_direction, "task '" + name() + "': the reference direction")),
       options_(options),
       path_(model, frame_) {
+  setModel(model);
   if (reference_direction_.frame >= 0)
     reference_path_ = JointPath(model, reference_direction_.frame);
   const std::string prefix = "task '" + name() + "': ";

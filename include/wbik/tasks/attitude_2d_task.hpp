@@ -90,6 +90,7 @@ inline Attitude2DTask::Attitude2DTask(const Model& model, std::string_view frame
       body_axis_(attitude_detail::unitOrThrow(body_axis, "task '" + name() + "': the body axis")),
       options_(options),
       path_(model, frame_) {
+  setModel(model);
   if (!(options.singular_angle >= 0.0 && options.singular_angle <= 0.1))
     throw std::invalid_argument("task '" + name() + "': singular_angle must be in [0, 0.1] rad");
   singular_sine_ = std::sin(options.singular_angle);

@@ -50,6 +50,7 @@ inline CenterOfMassTask::CenterOfMassTask(const Model& model, Axes axes)
       subtree_mass_(static_cast<std::size_t>(model.numJoints()), 0.0),
       subtree_moment_(Eigen::Matrix3Xd::Zero(3, model.numJoints())),
       jacobian_(Eigen::Matrix3Xd::Zero(3, model.nv())) {
+  setModel(model);
   if (!(total_mass_ > 0.0))
     throw ModelError("task '" + name() + "': model '" + model.spec().name +
                      "' has no mass (every link's inertial mass is zero)");

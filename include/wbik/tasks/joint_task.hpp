@@ -50,6 +50,7 @@ class JointTask : public VectorTask {
 inline JointTask::JointTask(const Model& model, const std::vector<std::string>& coordinates)
     : VectorTask(makeName(coordinates), static_cast<int>(coordinates.size()),
                  static_cast<int>(coordinates.size())) {
+  setModel(model);
   if (coordinates.empty())
     throw std::invalid_argument("JointTask: give at least one joint coordinate");
   for (const std::string& c : coordinates) {

@@ -49,7 +49,11 @@ class OrientationTask : public Task {
   }
   void error(Eigen::Ref<Eigen::VectorXd> error) const override;
   bool referenceIsValid() const override { return reference_.allFinite(); }
-  void resetCommand() override { command_ = reference_; }
+  void resetCommand() override {
+    previous_command_ = command_;
+    command_ = reference_;
+  }
+  void rollback() override { command_ = previous_command_; }
 
  private:
   static std::string makeName(std::string_view frame, std::string_view expressed_in) {
@@ -62,6 +66,7 @@ class OrientationTask : public Task {
   int reference_frame_;
   Eigen::Matrix3d reference_ = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d command_ = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d previous_command_ = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d value_ = Eigen::Matrix3d::Identity();
   Eigen::Matrix3Xd rotation_jacobian_, reference_rotation_jacobian_;
 };
@@ -73,6 +78,7 @@ inline OrientationTask::OrientationTask(const Model& model, std::string_view fra
       reference_frame_(expressed_in.empty() ? -1 : model.frameIndex(expressed_in)),
       rotation_jacobian_(Eigen::Matrix3Xd::Zero(3, model.nv())),
       reference_rotation_jacobian_(Eigen::Matrix3Xd::Zero(3, model.nv())) {
+  setModel(model);
   if (reference_frame_ == frame_)
     throw std::invalid_argument("task '" + name() +
                                 "': a frame's orientation in itself is constant");

@@ -68,6 +68,7 @@ inline PositionTask::PositionTask(const Model& model, std::string_view frame,
       axes_(axes),
       rows_(axes.indices()),
       point_jacobian_(3, model.nv()) {
+  setModel(model);
   if (!point_in_frame.allFinite())
     throw std::invalid_argument("task '" + name() + "': the point must be finite");
   if (reference_frame_ == frame_)

@@ -83,6 +83,7 @@ inline RelativePositionTask::RelativePositionTask(const Model& model, std::strin
       paths_(splitPaths(model, frame_b_, frame_g_)),
       world_jacobian_(Eigen::Matrix3Xd::Zero(3, model.nv())),
       projection_rotation_(Eigen::Matrix3Xd::Zero(3, model.nv())) {
+  setModel(model);
   if (!point_b.allFinite() || !point_g.allFinite())
     throw std::invalid_argument("task '" + name() + "': the points must be finite");
 }
