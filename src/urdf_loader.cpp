@@ -4,11 +4,13 @@
 
 #include <urdf_parser/urdf_parser.h>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <sstream>
+#include <string>
 #include <thread>
 
 #include "wbik/errors.hpp"
@@ -108,6 +110,64 @@ class CapturedConsole {
   console_bridge::LogLevel saved_level_;
 };
 
+// Limits far beyond any robot description (the largest in common use are a few hundred KB and
+// nest elements 5 deep) that keep hostile text away from the XML parser, which recurses once per
+// nesting level and would overflow the call stack.
+constexpr std::size_t kMaxUrdfBytes = std::size_t{32} << 20;
+constexpr int kMaxXmlDepth = 64;
+
+// Skips from `i` past the first occurrence of `end`; npos when it never comes.
+std::size_t skipPast(const std::string& xml, std::size_t i, const char* end) {
+  const std::size_t at = xml.find(end, i);
+  return at == std::string::npos ? at : at + std::strlen(end);
+}
+
+// A linear scan of the element structure (comments, CDATA, declarations and quoted attribute
+// values skipped): throws ModelError when the text is too large or nests elements too deeply.
+// Malformed text is left to the parser to report.
+void checkXmlShape(const std::string& xml, const std::string& source) {
+  if (xml.size() > kMaxUrdfBytes)
+    throw ModelError(source + ": " + std::to_string(xml.size()) + " bytes, more than the " +
+                     std::to_string(kMaxUrdfBytes) + " a URDF may have");
+  int depth = 0;
+  std::size_t i = 0;
+  while ((i = xml.find('<', i)) != std::string::npos) {
+    if (xml.compare(i, 4, "<!--") == 0) {
+      i = skipPast(xml, i + 4, "-->");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      i = skipPast(xml, i + 9, "]]>");
+    } else if (xml.compare(i, 2, "<?") == 0) {
+      i = skipPast(xml, i + 2, "?>");
+    } else if (xml.compare(i, 2, "<!") == 0) {
+      i = skipPast(xml, i + 2, ">");
+    } else {
+      const bool closing = xml.compare(i, 2, "</") == 0;
+      // The tag runs to the first '>' outside a quoted attribute value.
+      char quote = 0;
+      std::size_t k = i + 1;
+      for (; k < xml.size(); ++k) {
+        const char c = xml[k];
+        if (quote != 0) {
+          if (c == quote) quote = 0;
+        } else if (c == '"' || c == '\'') {
+          quote = c;
+        } else if (c == '>') {
+          break;
+        }
+      }
+      if (k >= xml.size()) return;
+      if (closing) {
+        depth = depth > 0 ? depth - 1 : 0;
+      } else if (xml[k - 1] != '/' && ++depth > kMaxXmlDepth) {
+        throw ModelError(source + ": elements nested more than " + std::to_string(kMaxXmlDepth) +
+                         " deep (at byte " + std::to_string(i) + "); not a robot description");
+      }
+      i = k + 1;
+    }
+    if (i == std::string::npos) return;
+  }
+}
+
 std::mutex& parserMutex() {
   static std::mutex m;
   return m;
@@ -184,6 +244,12 @@ ModelSpec toSpec(const urdf::ModelInterface& urdf_model, const std::string& sour
         j.upper = joint->limits->upper;
       }
       j.velocity = joint->limits->velocity;
+      // urdfdom accepts any number here; wbik does not use effort, but a negative or NaN one is
+      // a broken file.
+      const double effort = joint->limits->effort;
+      if (!(effort >= 0.0))
+        throw ModelError(source + ": joint '" + name + "' has effort limit " +
+                         std::to_string(effort) + "; it must be a number >= 0");
     }
     if (joint->mimic)
       j.mimic = MimicSpec{joint->mimic->joint_name, joint->mimic->multiplier, joint->mimic->offset};
@@ -206,6 +272,7 @@ ModelSpec toSpec(const urdf::ModelInterface& urdf_model, const std::string& sour
 }
 
 ModelSpec parse(const std::string& xml, const std::string& source, const UrdfOptions& options) {
+  checkXmlShape(xml, source);
   std::lock_guard<std::mutex> lock(parserMutex());
   urdf::ModelInterfaceSharedPtr parsed;
   CapturedConsole console;
@@ -232,6 +299,10 @@ ModelSpec parseUrdfFile(const std::string& path, const UrdfOptions& options) {
                      "': " + (error ? error.message() : std::string("no such file")));
   if (std::filesystem::is_directory(path, error))
     throw ModelError("cannot open URDF file '" + path + "': it is a directory");
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (!error && size > kMaxUrdfBytes)
+    throw ModelError(path + ": " + std::to_string(size) + " bytes, more than the " +
+                     std::to_string(kMaxUrdfBytes) + " a URDF may have");
   std::ifstream file(path, std::ios::binary);
   if (!file) throw ModelError("cannot open URDF file '" + path + "': " + std::strerror(errno));
   std::stringstream buffer;
