@@ -60,7 +60,7 @@ struct WbikPouring {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(model.nq());
 
   WbikPouring() {
-    scenario.inclination().setReference(Eigen::VectorXd::Constant(1, kPhiReference));
+    scenario.inclination().setReference(kPhiReference);
     if (!scenario.box() || !scenario.cone())
       fail("case 4 of the pouring scenario has no intervals");
   }

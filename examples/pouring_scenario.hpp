@@ -129,7 +129,7 @@ class Scenario {
         q_(standingPosture(model)) {
     solver_.setHeldOut({"heel_x", "heel_y", "heel_rz", "ub_x", "ub_y"});
     relative_.setReference(Eigen::Vector3d(0.0, 0.0, settings.relative_height));
-    inclination_.setReference(Eigen::VectorXd::Zero(1));
+    inclination_.setReference(0.0);
     glass_.setReferenceAxis(Eigen::Vector3d::UnitZ());
     if (intervals.cone_deg > 0.0)
       cone_ = &tasks_.attachInterval<ConeInterval>(glass_, intervals.cone_deg * kDeg,
@@ -141,6 +141,7 @@ class Scenario {
     if (box_) box_->setSlowDownBand(settings.slow_down_band);
     forwardKinematics(model_, data_, q_);
   }
+  Scenario(Model&&, const Intervals&, const Settings&) = delete;  // keeps a reference
   Scenario(const Scenario&) = delete;
   Scenario& operator=(const Scenario&) = delete;
 
@@ -149,14 +150,15 @@ class Scenario {
     return t >= settings_.pour_time && t < settings_.return_time ? kPi : 0.0;
   }
 
-  /// One control step: advance the phi trajectory, set the references, solve, integrate.
+  /// One control step: advance the phi trajectory, set the references, solve, integrate. No heap
+  /// allocation (tests/test_solver_allocation.cpp).
   SolverStatus step() {
     // The pouring direction is chosen when pouring starts, with the bottle upright: the settle
     // phase may have left a held tilt axis from the start posture's (arbitrary) tilt.
     if (time_ < settings_.pour_time && time_ + settings_.dt >= settings_.pour_time)
       inclination_.resetHeldAxis();
     const double phi_ref = std::min(kPi, std::max(0.0, phi_.step(phiTarget(time_), settings_.dt)));
-    inclination_.setReference(Eigen::VectorXd::Constant(1, phi_ref));
+    inclination_.setReference(phi_ref);
     const SolverStatus status = solver_.step(data_, q_, settings_.dt);
     time_ += settings_.dt;
     forwardKinematics(model_, data_, q_);
