@@ -4,8 +4,10 @@
 #include <random>
 #include <vector>
 
+#include "pouring_scenario.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/arm_model.hpp"
+#include "support/test_support.hpp"
 #include "wbik/joint_limit_cost.hpp"
 #include "wbik/solver.hpp"
 #include "wbik/tasks/position_task.hpp"
@@ -53,6 +55,39 @@ TEST(SolverAllocation, StepAndSolveDoNotAllocate) {
     ASSERT_TRUE(solver.step(data, q, 1e-3, held).ok());
     ASSERT_TRUE(solver.step(data, q, 1e-3).ok());
     ASSERT_TRUE(solver.solve(J, xdot, g, qdot).ok());
+  }
+  EXPECT_EQ(scope.count(), 0);
+}
+
+TEST(SolverAllocation, ThePouringExampleStepDoesNotAllocate) {
+  // Scenario::step sets the inclination reference every step: setReference(double) writes it in
+  // place (a VectorXd::Constant(1, phi) argument used to cost one malloc a step).
+  const wbik::Model model = wbik::pouring::makeModel(wbik_test::modelPath("asimo21.urdf"));
+  wbik::pouring::Settings settings;
+  for (const wbik::pouring::Intervals& intervals : wbik::pouring::paperCases()) {
+    wbik::pouring::Scenario scenario(model, intervals, settings);
+    wbik_test::AllocationScope scope;
+    for (int k = 0; k < 2000; ++k)  // settle, start pouring, past the pole
+      ASSERT_TRUE(scenario.step().ok());
+    EXPECT_EQ(scope.count(), 0);
+  }
+}
+
+TEST(SolverAllocation, PerStepSettersDoNotAllocate) {
+  const wbik::Model model = wbik_test::makeArm(6);
+  wbik::TaskSet tasks;
+  auto& a = tasks.add<wbik::PositionTask>(model, "tip");
+  auto& x = tasks.add<wbik::PositionTask>(model, "link3", Eigen::Vector3d::Zero(), "",
+                                          wbik::Axes({wbik::Axis::X}));
+  Eigen::VectorXd v = Eigen::VectorXd::Ones(3);
+  wbik_test::AllocationScope scope;
+  for (int k = 0; k < 100; ++k) {
+    a.setReference(Eigen::Vector3d(0.1 * k, 0.2, 0.3));
+    a.setReference(2.0 * v + Eigen::VectorXd::Constant(3, 0.5 * k));
+    a.setReference(v.head(3));
+    a.setCommand(Eigen::Vector3d::UnitX());
+    x.setReference(0.01 * k);
+    x.setReference(Eigen::VectorXd::Constant(1, 0.3));
   }
   EXPECT_EQ(scope.count(), 0);
 }
