@@ -12,6 +12,8 @@ option(WBIK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 # The Python module needs pybind11 and the interpreter's headers; on by default when both are found.
 set(WBIK_BUILD_PYTHON "AUTO" CACHE STRING "Build the wbik Python module (ON, OFF or AUTO)")
 set_property(CACHE WBIK_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
+option(WBIK_TSAN "Build with ThreadSanitizer (the tsan preset)" OFF)
+option(WBIK_BUILD_FUZZERS "Build the libFuzzer harnesses in fuzz/ (needs clang)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -36,6 +38,17 @@ if(WBIK_SANITIZE)
   target_compile_options(wbik_build_flags INTERFACE -fsanitize=address,undefined
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(wbik_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+if(WBIK_TSAN)
+  target_compile_options(wbik_build_flags INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(wbik_build_flags INTERFACE -fsanitize=thread)
+endif()
+if(WBIK_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "WBIK_BUILD_FUZZERS needs clang (libFuzzer): use the fuzz preset")
+  endif()
+  # Coverage feedback from the library's own code; the harnesses add -fsanitize=fuzzer.
+  target_compile_options(wbik_build_flags INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 if(WBIK_NATIVE)
   # Debian's KDL is built without AVX; Eigen objects it frees must keep its 16-byte alignment.
@@ -100,6 +113,9 @@ if(WBIK_BUILD_BENCHMARKS)
 endif()
 if(WBIK_PYTHON_ENABLED)
   add_subdirectory(python)
+endif()
+if(WBIK_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # Installation and the exported CMake package: find_package(wbik CONFIG REQUIRED) -> wbik::wbik.

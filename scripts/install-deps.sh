@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs wbik's build and test dependencies from Debian's packages (Debian 12 "bookworm"):
-# compiler, CMake, Eigen, urdfdom, GoogleTest, Google Benchmark, as a test reference KDL, and for
+# compiler, CMake, Eigen, urdfdom, GoogleTest, Google Benchmark, as a test reference KDL, for
 # the Python module and its tests pybind11, the Python headers, numpy, pytest, dask.distributed
-# and matplotlib (for /usr/bin/python3).
+# and matplotlib (for /usr/bin/python3), and clang with its sanitizer and libFuzzer runtimes for
+# the fuzz preset (scripts/fuzz.sh).
 # Non-interactive and idempotent: packages already present are left as they are. Runs as root
 # (a fresh machine has no sudo) or through sudo.
 #
@@ -16,6 +17,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev libkdl-parser-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-distributed python3-matplotlib
+  clang libclang-rt-14-dev
 )
 for arg in "$@"; do
   case "$arg" in

@@ -6,10 +6,15 @@ include(${PROJECT_SOURCE_DIR}/cmake/KdlReference.cmake)
 # Where the tests find the project's models and, when present, the shared corpus of real URDFs.
 get_filename_component(WBIK_SHARED_URDF_DIR "${PROJECT_SOURCE_DIR}/../shared/urdf" ABSOLUTE)
 
-# One test binary per test file: tests/test_<name>.cpp.
+# One test binary per test file: tests/test_<name>.cpp. WBIK_TESTS (a list of names, e.g.
+# "test_threading") restricts the build to those, for the sanitizer presets that run one test.
+set(WBIK_TESTS "" CACHE STRING "Only these test targets (empty: every tests/test_*.cpp)")
 file(GLOB WBIK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${WBIK_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
+  if(WBIK_TESTS AND NOT name IN_LIST WBIK_TESTS)
+    continue()
+  endif()
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE wbik::wbik GTest::gtest GTest::gtest_main wbik_build_flags)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
@@ -26,6 +31,10 @@ foreach(source ${WBIK_TEST_SOURCES})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
 endforeach()
+
+if(WBIK_TESTS)
+  return()
+endif()
 
 # Install the library into a temporary prefix and build a small consumer project against it (and,
 # when the Python module is built, import it from the prefix).
