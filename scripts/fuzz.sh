@@ -1,6 +1,6 @@
-#!/usr/bin/env bash
-# Builds the libFuzzer harnesses of fuzz/ (the `fuzz` preset: clang, ASan, UBSan) and runs each
-# for a fixed time. fuzz_urdf starts from models/*.urdf and, when present, ../shared/urdf/*.urdf;
+#!/ usr / bin / env bash
+#Builds the libFuzzer harnesses of fuzz / (the `fuzz` preset : clang, ASan, UBSan) and runs each
+#for a fixed time.fuzz_urdf starts from models/*.urdf and, when present, ../shared/urdf/*.urdf;
 # fuzz_solver from nothing. The corpora grow in build/fuzz/corpus/<harness> between runs; a crash
 # leaves its input in build/fuzz/artifacts/ and fails the script.
 #
@@ -37,15 +37,18 @@ for h in "${harnesses[@]}"; do
   corpus="$root/corpus/$h"
   mkdir -p "$corpus"
   seeds=()
+  # No seeds: inputs of any length from the start, so that the set-up is passed at once.
+  extra=(-len_control=0)
   max_len=4096
   if [[ $h == fuzz_urdf ]]; then
     seeds=(models)
     [[ -d ../shared/urdf ]] && seeds+=(../shared/urdf)
     max_len=262144
+    extra=()
   fi
   echo "fuzz.sh: $h for ${seconds}s (corpus $corpus${seeds:+, seeds ${seeds[*]}})"
   if ! "$root/fuzz/$h" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2560 \
-      -max_len="$max_len" -print_final_stats=1 -artifact_prefix="$root/artifacts/$h-" \
+      -max_len="$max_len" "${extra[@]}" -print_final_stats=1 -artifact_prefix="$root/artifacts/$h-" \
       "$corpus" "${seeds[@]}" 2>"$root/$h.log"; then
     echo "fuzz.sh: $h found a failure; see $root/$h.log and $root/artifacts/" >&2
     tail -n 40 "$root/$h.log" >&2

@@ -40,4 +40,31 @@ TEST(AllFinite, ANonFiniteEntryAnywhereFails) {
   }
 }
 
+// q + dt qdot, entry by entry against the scalar definition, for every length the SSE2 loop and
+// its tails see, with a bad q-dot or an overflowing sum at every position.
+TEST(AllFiniteAfterStep, MatchesTheEntryByEntryDefinition) {
+  const double dt = 0.5;
+  for (int n = 0; n <= 13; ++n) {
+    std::vector<double> q(static_cast<std::size_t>(n), 1.0), qdot(static_cast<std::size_t>(n), 2.0);
+    EXPECT_TRUE(wbik::detail::allFiniteAfterStep(q.data(), qdot.data(), dt, n)) << "n = " << n;
+    for (int at = 0; at < n; ++at) {
+      const std::size_t u = static_cast<std::size_t>(at);
+      for (const double bad : {Limits::quiet_NaN(), Limits::infinity(), -Limits::infinity()}) {
+        std::vector<double> v = qdot;
+        v[u] = bad;
+        EXPECT_FALSE(wbik::detail::allFiniteAfterStep(q.data(), v.data(), dt, n))
+            << "n = " << n << ", at " << at;
+      }
+      // Finite q and q-dot whose step overflows.
+      std::vector<double> big_q = q, big_qdot = qdot;
+      big_q[u] = Limits::max();
+      big_qdot[u] = Limits::max();
+      EXPECT_FALSE(wbik::detail::allFiniteAfterStep(big_q.data(), big_qdot.data(), dt, n));
+      // The largest finite result passes.
+      big_qdot[u] = 0.0;
+      EXPECT_TRUE(wbik::detail::allFiniteAfterStep(big_q.data(), big_qdot.data(), dt, n));
+    }
+  }
+}
+
 }  // namespace

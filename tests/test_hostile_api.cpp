@@ -263,6 +263,8 @@ TEST(HostileApi, InverseWeightsOutsideTheirRangeAreRefused) {
     EXPECT_THROW(solver.setInverseWeights(weights), std::invalid_argument) << w;
   }
   EXPECT_EQ(solver.inverseWeights(), before);
+  EXPECT_THROW(solver.heldOut(nv), std::out_of_range);
+  EXPECT_THROW(solver.heldOut(-1), std::out_of_range);
   wbik::Data data(model);
   // The whole accepted range steps, uniform and mixed.
   for (double w : {Solver::kMinInverseWeight, Solver::kMaxInverseWeight}) {

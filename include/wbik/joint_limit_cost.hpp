@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "wbik/cost.hpp"
+#include "wbik/detail/compiler.hpp"
 
 namespace wbik {
 
@@ -74,10 +75,12 @@ class JointLimitCost : public Cost {
 
  private:
   void checkSize(Eigen::Index q_size, Eigen::Index g_size) const {
-    if (q_size != zero_.size() || g_size != zero_.size())
-      throw std::invalid_argument("JointLimitCost: q and the gradient need " +
-                                  std::to_string(zero_.size()) + " entries, got " +
-                                  std::to_string(q_size) + " and " + std::to_string(g_size));
+    if (q_size != zero_.size() || g_size != zero_.size()) throwSize(q_size, g_size);
+  }
+  [[noreturn]] WBIK_NOINLINE void throwSize(Eigen::Index q_size, Eigen::Index g_size) const {
+    throw std::invalid_argument("JointLimitCost: q and the gradient need " +
+                                std::to_string(zero_.size()) + " entries, got " +
+                                std::to_string(q_size) + " and " + std::to_string(g_size));
   }
   double normalisedDeviation(Eigen::Index i, double qi) const {
     const double span = qi >= zero_[i] ? upper_span_[i] : lower_span_[i];

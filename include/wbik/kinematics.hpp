@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "wbik/data.hpp"
+#include "wbik/detail/compiler.hpp"
 #include "wbik/detail/sincos.hpp"
 #include "wbik/model.hpp"
 
@@ -491,16 +492,24 @@ inline void expressInFrame(const Eigen::Matrix3d& R, Eigen::Ref<Eigen::Matrix3Xd
     J.col(c) = R.transpose() * J.col(c).eval();
 }
 
+namespace detail {
+
+// Out of line, so that the check in framePoint stays two compares in the caller.
+[[noreturn]] WBIK_NOINLINE inline void throwNotAFrame(int frame, std::size_t frames) {
+  throw std::out_of_range("framePoint: frame index " + std::to_string(frame) +
+                          " is neither -1 (the world) nor one of the " + std::to_string(frames) +
+                          " frames");
+}
+
+}  // namespace detail
+
 /// World position of a point given in frame `frame`'s coordinates; frame -1 is the world (the
 /// point itself). Throws std::out_of_range for any other index outside data's frames.
 inline Eigen::Vector3d framePoint(const Data& data, int frame, const Eigen::Vector3d& point) {
-  if (frame < 0 || static_cast<std::size_t>(frame) >= data.frame_pose.size()) {
-    if (frame == -1) return point;
-    throw std::out_of_range("framePoint: frame index " + std::to_string(frame) +
-                            " is neither -1 (the world) nor one of the " +
-                            std::to_string(data.frame_pose.size()) + " frames");
-  }
-  return data.frame_pose[static_cast<std::size_t>(frame)] * point;
+  if (static_cast<std::size_t>(frame) < data.frame_pose.size())
+    return data.frame_pose[static_cast<std::size_t>(frame)] * point;
+  if (frame == -1) return point;
+  detail::throwNotAFrame(frame, data.frame_pose.size());
 }
 
 }  // namespace wbik

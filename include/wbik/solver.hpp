@@ -19,6 +19,7 @@
 #include "wbik/data.hpp"
 #include "wbik/detail/all_finite.hpp"
 #include "wbik/detail/clamp.hpp"
+#include "wbik/detail/compiler.hpp"
 #include "wbik/detail/packed_ldlt.hpp"
 #include "wbik/detail/weighted_gram.hpp"
 #include "wbik/errors.hpp"
@@ -181,7 +182,13 @@ class Solver {
     held_out_ = held;
     updateActiveColumns();
   }
-  bool heldOut(int dof) const { return held_out_.at(static_cast<std::size_t>(dof)); }
+  /// Throws std::out_of_range for dof outside [0, nv).
+  bool heldOut(int dof) const {
+    if (dof < 0 || dof >= model_.nv())
+      throw std::out_of_range("Solver::heldOut: coordinate index " + std::to_string(dof) +
+                              " outside [0, " + std::to_string(model_.nv()) + ")");
+    return held_out_[static_cast<std::size_t>(dof)];
+  }
 
   /// The diagonal of W^-1 (default: each coordinate's work range upper - lower, so that joints
   /// contribute according to their range). Throws std::invalid_argument (keeping the old
@@ -384,19 +391,20 @@ class Solver {
 
   // A failure after the step began to change state: the tasks and intervals roll back, the warm
   // start of the inverse iteration returns to its value before the step.
-  SolverStatus reject(SolverStatus& status, StepCode code) {
+  // Cold and out of line, so that the checks in step() stay a compare and a branch.
+  WBIK_NOINLINE SolverStatus reject(SolverStatus& status, StepCode code) {
     tasks_.rollback();
     restoreWarmStart();
     return fail(status, code);
   }
-  void restoreWarmStart() {
+  WBIK_NOINLINE void restoreWarmStart() {
     if (saved_power_rows_ > 0)
       power_vector_.head(saved_power_rows_) = saved_power_vector_.head(saved_power_rows_);
     saved_power_rows_ = 0;
   }
 
   // Of the columns the gradient enters (all but the held-out ones).
-  bool gradientFinite() const {
+  WBIK_NOINLINE bool gradientFinite() const {
     for (int c = 0; c < model_.nv(); ++c)
       if (!held_out_[static_cast<std::size_t>(c)] && !std::isfinite(gradient_[c])) return false;
     return true;

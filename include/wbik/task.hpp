@@ -9,6 +9,7 @@
 
 #include "wbik/data.hpp"
 #include "wbik/detail/all_finite.hpp"
+#include "wbik/detail/compiler.hpp"
 #include "wbik/kinematics.hpp"
 #include "wbik/model.hpp"
 
@@ -154,13 +155,18 @@ class VectorTask : public Task {
 
  protected:
   void checkCommandSize(Eigen::Index rows, Eigen::Index cols, const char* what) const {
-    if (cols != 1 || rows != reference_.size())
-      throw std::invalid_argument("task '" + name() + "': " + what + " has " +
-                                  std::to_string(rows * cols) + " entries, expected " +
-                                  std::to_string(reference_.size()));
+    if (cols != 1 || rows != reference_.size()) throwCommandSize(rows * cols, what);
   }
 
   Eigen::VectorXd reference_, command_, previous_command_, value_;
+
+ private:
+  friend class VectorInterval;  // writes the displaced command of a bound task in place
+
+  [[noreturn]] WBIK_NOINLINE void throwCommandSize(Eigen::Index size, const char* what) const {
+    throw std::invalid_argument("task '" + name() + "': " + what + " has " + std::to_string(size) +
+                                " entries, expected " + std::to_string(reference_.size()));
+  }
 };
 
 /// A task whose command is a unit axis (the 2-D attitude, eq. 8): rows are the x and y

@@ -6,6 +6,10 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace wbik {
 namespace detail {
 
@@ -27,15 +31,34 @@ inline bool allFinite(const double* x, Eigen::Index n) {
 /// True when q_i + dt qdot_i is finite for every i: the step from q along qdot is representable
 /// (a NaN or infinite qdot_i makes it fail for a finite q_i and dt > 0).
 inline bool allFiniteAfterStep(const double* q, const double* qdot, double dt, Eigen::Index n) {
-  double s0 = 0.0, s1 = 0.0;
+  double s = 0.0;
   Eigen::Index i = 0;
-  for (; i + 2 <= n; i += 2) {
-    s0 += (q[i] + dt * qdot[i]) * 0.0;
-    s1 += (q[i + 1] + dt * qdot[i + 1]) * 0.0;
+#if defined(__SSE2__)
+  // Two coordinates per register: x - x is 0 for a finite x and NaN otherwise.
+  // Two pairs per iteration, to halve the loop control.
+  const __m128d step = _mm_set1_pd(dt);
+  __m128d sum0 = _mm_setzero_pd(), sum1 = _mm_setzero_pd();
+  for (; i + 4 <= n; i += 4) {
+    const __m128d a = _mm_add_pd(_mm_loadu_pd(q + i), _mm_mul_pd(step, _mm_loadu_pd(qdot + i)));
+    const __m128d b =
+        _mm_add_pd(_mm_loadu_pd(q + i + 2), _mm_mul_pd(step, _mm_loadu_pd(qdot + i + 2)));
+    sum0 = _mm_add_pd(sum0, _mm_sub_pd(a, a));
+    sum1 = _mm_add_pd(sum1, _mm_sub_pd(b, b));
   }
-  for (; i < n; ++i)
-    s0 += (q[i] + dt * qdot[i]) * 0.0;
-  return s0 + s1 == 0.0;
+  if (i + 2 <= n) {
+    const __m128d a = _mm_add_pd(_mm_loadu_pd(q + i), _mm_mul_pd(step, _mm_loadu_pd(qdot + i)));
+    sum0 = _mm_add_pd(sum0, _mm_sub_pd(a, a));
+    i += 2;
+  }
+  double lanes[2];
+  _mm_storeu_pd(lanes, _mm_add_pd(sum0, sum1));
+  s = lanes[0] + lanes[1];
+#endif
+  for (; i < n; ++i) {
+    const double next = q[i] + dt * qdot[i];
+    s += next - next;
+  }
+  return s == 0.0;
 }
 
 }  // namespace detail

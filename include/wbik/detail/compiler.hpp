@@ -17,3 +17,11 @@
 #else
 #define WBIK_ALWAYS_INLINE inline
 #endif
+
+// A cold helper (one that builds an error message and throws) kept out of its callers, so that
+// their checks stay a compare and a branch.
+#if defined(__GNUC__) || defined(__clang__)
+#define WBIK_NOINLINE __attribute__((noinline, cold))
+#else
+#define WBIK_NOINLINE
+#endif

@@ -33,7 +33,6 @@ class VectorInterval : public DisplacementInterval {
     displacement_ = Eigen::VectorXd::Zero(shapeSize());
     previous_displacement_ = Eigen::VectorXd::Zero(shapeSize());
     step_ = Eigen::VectorXd::Zero(shapeSize());
-    command_ = Eigen::VectorXd::Zero(shapeSize());
   }
 
   /// One step of eq. 10 on the first commandSize() entries of `task_gradient`. A non-finite
@@ -96,17 +95,18 @@ class VectorInterval : public DisplacementInterval {
   }
 
  private:
+  // Straight into the bound task's command, which has the displacement's size by bind().
   void writeCommand() {
     const Eigen::VectorXd& reference = task_->reference();
+    Eigen::VectorXd& command = task_->command_;
     // A zero entry copies the reference, so a zero-size interval reproduces it bit for bit
     // (x + 0.0 would turn a reference of -0.0 into +0.0).
-    for (Eigen::Index i = 0; i < command_.size(); ++i)
-      command_[i] = displacement_[i] == 0.0 ? reference[i] : reference[i] + displacement_[i];
-    task_->setCommand(command_);
+    for (Eigen::Index i = 0; i < displacement_.size(); ++i)
+      command[i] = displacement_[i] == 0.0 ? reference[i] : reference[i] + displacement_[i];
   }
 
   VectorTask* task_ = nullptr;
-  Eigen::VectorXd displacement_, previous_displacement_, step_, command_;
+  Eigen::VectorXd displacement_, previous_displacement_, step_;
 };
 
 }  // namespace wbik
