@@ -180,7 +180,10 @@ void bindSolver(py::module_& m) {
       .value("INVALID_VELOCITY", StepCode::InvalidVelocity)
       .value("SIZE_MISMATCH", StepCode::SizeMismatch)
       .value("TASK_SET_CHANGED", StepCode::TaskSetChanged)
-      .value("NUMERICAL_FAILURE", StepCode::NumericalFailure);
+      .value("NUMERICAL_FAILURE", StepCode::NumericalFailure)
+      .value("INVALID_GRADIENT", StepCode::InvalidGradient)
+      .value("NON_FINITE_VELOCITY", StepCode::NonFiniteVelocity)
+      .value("FOREIGN_DATA", StepCode::ForeignData);
   m.def("to_string", py::overload_cast<StepCode>(&toString), py::arg("code"),
         "What a StepCode means, in words.");
 

@@ -186,9 +186,14 @@ void bindTasks(py::module_& m) {
 
   py::class_<VectorTask, Task>(m, "VectorTask")
       .def_property_readonly("command_size", &VectorTask::commandSize)
-      .def("set_reference", &VectorTask::setReference, py::arg("reference"),
-           "x_ref (command_size values); ValueError on a size mismatch. A non-finite value is "
-           "kept and makes the next step report INVALID_REFERENCE.")
+      .def(
+          "set_reference",
+          [](VectorTask& task, const Eigen::Ref<const Eigen::VectorXd>& reference) {
+            task.setReference(reference);
+          },
+          py::arg("reference"),
+          "x_ref (command_size values); ValueError on a size mismatch. A non-finite value is "
+          "kept and makes the next step report INVALID_REFERENCE.")
       .def_property_readonly("reference", &VectorTask::reference, py::return_value_policy::copy)
       .def_property_readonly("command", &VectorTask::command, py::return_value_policy::copy)
       .def(

@@ -128,6 +128,7 @@ class SharedInterval final : public Interval {
     target_->apply(task_gradient);
   }
   void reset() override { target_->reset(); }
+  void rollback() override { target_->rollback(); }
   const std::shared_ptr<Interval>& target() const { return target_; }
   /// The task it was attached to (alive as long as this holder: both belong to one TaskSet).
   const Task& task() const { return *task_; }
