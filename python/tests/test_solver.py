@@ -172,7 +172,9 @@ def test_solver_keeps_model_tasks_and_cost_alive():
     q = np.zeros(4)
     assert solver.step(data, q, 0.01).ok() and np.any(q != 0.0)
     no_cost = wbik.Solver(wbik.load_urdf_string(ARM_URDF), wbik.TaskSet())
-    assert no_cost.step(data, q, 0.01).ok()
+    # The temporary model lives on in the solver; a Data of another model (the same file loaded
+    # again is another model) is refused, not indexed.
+    assert no_cost.step(data, q, 0.01).code == wbik.StepCode.FOREIGN_DATA
 
 
 def test_status_fields():
