@@ -3,10 +3,11 @@
 # compiler, CMake, Eigen, urdfdom, GoogleTest, Google Benchmark, CLI11 and nlohmann-json (for
 # wbik-info and the examples' command lines), as references in tests and benchmarks KDL and FCL,
 # for the Python module and its tests pybind11, the Python headers, numpy, pytest,
-# dask.distributed and matplotlib (for /usr/bin/python3), and for the viewer (viewer/) node, npm
-# and Chromium, then the viewer's npm packages (three.js, urdf-loader, puppeteer-core) from its
-# lock file. Non-interactive and idempotent: packages already present are left as they are.
-# Runs as root (a fresh machine has no sudo) or through sudo.
+# dask.distributed and matplotlib (for /usr/bin/python3), clang with its sanitizer and
+# libFuzzer runtimes for the fuzz preset (scripts/fuzz.sh), and for the viewer (viewer/) node,
+# npm and Chromium, then the viewer's npm packages (three.js, urdf-loader, puppeteer-core) from
+# its lock file. Non-interactive and idempotent: packages already present are left as they
+# are. Runs as root (a fresh machine has no sudo) or through sudo.
 #
 #   bash scripts/install-deps.sh               # everything needed to build and test
 #   bash scripts/install-deps.sh --with-plots  # the same (matplotlib is now always installed)
@@ -20,6 +21,7 @@ packages=(
   liborocos-kdl-dev libkdl-parser-dev libfcl-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-distributed python3-matplotlib
   chromium
+  clang libclang-rt-14-dev
 )
 # Debian's node and npm, unless a node with npm is installed already (e.g. from NodeSource, whose
 # nodejs package conflicts with Debian's npm).
@@ -30,7 +32,7 @@ for arg in "$@"; do
   case "$arg" in
     --with-plots) packages+=(python3-matplotlib python3-numpy) ;;
     -h | --help)
-      sed -n '2,11s/^# \{0,1\}//p' "$0"
+      sed -n '2,13s/^# \{0,1\}//p' "$0"
       exit 0
       ;;
     *)

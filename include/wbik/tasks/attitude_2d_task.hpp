@@ -93,6 +93,7 @@ inline Attitude2DTask::Attitude2DTask(const Model& model, std::string_view frame
   if (frame.empty())
     throw std::invalid_argument("task '" + name() + "': the world's axes do not move; name the " +
                                 "frame whose axis is controlled");
+  setModel(model);
   if (!(options.singular_angle >= 0.0 && options.singular_angle <= 0.1))
     throw std::invalid_argument("task '" + name() + "': singular_angle must be in [0, 0.1] rad");
   singular_sine_ = std::sin(options.singular_angle);

@@ -69,6 +69,7 @@ inline PositionTask::PositionTask(const Model& model, std::string_view frame,
       axes_(axes),
       rows_(axes.indices()),
       point_jacobian_(3, model.nv()) {
+  setModel(model);
   if (!point_in_frame.allFinite())
     throw std::invalid_argument("task '" + name() + "': the point must be finite");
   if (reference_frame_ == frame_ || (frame.empty() && expressed_in.empty()))
