@@ -33,6 +33,7 @@ class CollisionCost : public Cost {
     if (collision_.frameNames().size() != static_cast<std::size_t>(model.numFrames()))
       throw std::invalid_argument("CollisionCost: the collision model was built for another model");
     frames_ = collision_.framesWithShapes();
+    setModel(model);
   }
 
   const collision::CollisionModel& collisionModel() const { return collision_; }

@@ -8,20 +8,27 @@
 #include <vector>
 
 #include "wbik/cost.hpp"
+#include "wbik/errors.hpp"
 
 namespace wbik {
 
 class WeightedCostSum : public Cost {
  public:
-  explicit WeightedCostSum(const Model& model) : scratch_(Eigen::VectorXd::Zero(model.nv())) {}
+  explicit WeightedCostSum(const Model& model) : scratch_(Eigen::VectorXd::Zero(model.nv())) {
+    setModel(model);
+  }
 
-  /// Adds w * cost (w finite, >= 0). Set-up only.
+  /// Adds w * cost (w finite, >= 0; a cost of the same model). Set-up only.
   WeightedCostSum& add(const Cost& cost, double weight = 1.0) {
     if (!(weight >= 0.0) || !std::isfinite(weight))
       throw std::invalid_argument("WeightedCostSum: weights must be finite and >= 0");
+    if (cost.modelId() != 0 && cost.modelId() != modelId())
+      throw ModelError("WeightedCostSum: a term was built for another model than the sum");
     terms_.emplace_back(&cost, weight);
     return *this;
   }
+  /// The terms are kept by reference: a temporary would dangle.
+  WeightedCostSum& add(Cost&&, double = 1.0) = delete;
   std::size_t size() const { return terms_.size(); }
 
   double value(const Model& model, const Data& data,

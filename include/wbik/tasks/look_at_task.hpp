@@ -138,6 +138,7 @@ inline LookAtTask::LookAtTask(const Model& model, std::string_view frame,
   if (frame.empty())
     throw std::invalid_argument("task '" + name() + "': the world's axes do not move; name the " +
                                 "frame that looks");
+  setModel(model);
   if (!eye_in_frame.allFinite())
     throw std::invalid_argument("task '" + name() + "': the eye point must be finite");
   if (!(options.singular_angle >= 0.0 && options.singular_angle <= 0.1))

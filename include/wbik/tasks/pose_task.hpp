@@ -121,6 +121,7 @@ inline PoseTask::PoseTask(const Model& model, std::string_view frame,
       point_jacobian_(Eigen::Matrix3Xd::Zero(3, model.nv())),
       rotation_jacobian_(Eigen::Matrix3Xd::Zero(3, model.nv())),
       reference_rotation_jacobian_(Eigen::Matrix3Xd::Zero(3, model.nv())) {
+  setModel(model);
   if (!point_in_frame.allFinite())
     throw std::invalid_argument("task '" + name() + "': the point must be finite");
   if (reference_frame_ == frame_ || (frame.empty() && expressed_in.empty()))
