@@ -204,6 +204,11 @@ TEST(WeightedCostSum, IsTheWeightedSumWithItsGradient) {
   EXPECT_TRUE(sum.framesRead(frames));
   EXPECT_EQ(frames, collision.collisionModel().framesWithShapes());
   EXPECT_THROW(sum.add(limits, -1.0), std::invalid_argument);
+  // A term of another model (same structure, another Model object) is refused by name.
+  const wbik::Model other = wbik_test::makeArm(6);
+  const wbik::JointLimitCost other_limits(other);
+  EXPECT_THROW(sum.add(other_limits), wbik::ModelError);
+  EXPECT_EQ(sum.size(), 2u);
 }
 
 TEST(CollisionCost, ValueGradientAndMovingObstaclesDoNotAllocate) {

@@ -409,6 +409,12 @@ class TrajectoryRecorder {
         return "task_set_changed";
       case StepCode::NumericalFailure:
         return "numerical_failure";
+      case StepCode::InvalidGradient:
+        return "invalid_gradient";
+      case StepCode::NonFiniteVelocity:
+        return "non_finite_velocity";
+      case StepCode::ForeignData:
+        return "foreign_data";
     }
     return "unknown";
   }
