@@ -721,7 +721,7 @@ TEST(Attitude1DTask, DocumentationSnippetCompilesAndDoesWhatItSays) {
   options.initial_tilt_axis = wbik::FrameAxis{"l_forearm", -Eigen::Vector3d::UnitZ()};
   auto& inclination = tasks.add<wbik::Attitude1DTask>(model, "bottle_tip", Eigen::Vector3d::UnitZ(),
                                                       wbik::FrameAxis{}, options);
-  inclination.setReference(Eigen::VectorXd::Constant(1, 0.5 * 3.14159265358979));  // phi_ref
+  inclination.setReference(0.5 * 3.14159265358979);  // phi_ref, no allocation
 
   Eigen::VectorXd q = Eigen::VectorXd::Zero(model.nq());
   q[model.dofIndex("l_elbow")] = -0.5 * 3.14159265358979;  // forearm forward: bottle upright

@@ -23,8 +23,11 @@ std::string fieldRepr(const char* name, const T& value) {
 void bindModel(py::module_& m) {
   py::register_exception<ModelError>(m, "ModelError", PyExc_RuntimeError);
   m.def(
-      "nearest_names", &nearestNames, py::arg("name"), py::arg("candidates"),
-      py::arg("max_count") = 3,
+      "nearest_names",
+      [](std::string_view name, const std::vector<std::string>& candidates, std::size_t max_count) {
+        return nearestNames(name, candidates, max_count);
+      },
+      py::arg("name"), py::arg("candidates"), py::arg("max_count") = 3,
       "Up to max_count candidates closest to name (edit distance, case-insensitive), best first.");
   m.def("unknown_name_message", &unknownNameMessage, py::arg("kind"), py::arg("name"),
         py::arg("candidates"), "\"unknown <kind> 'name'; did you mean ...?\"");
