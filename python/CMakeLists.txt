@@ -9,6 +9,7 @@ pybind11_add_module(wbik_python NO_EXTRAS
   src/bind_tasks.cpp
   src/bind_intervals.cpp
   src/bind_solver.cpp
+  src/bind_trajectory_recorder.cpp
 )
 target_link_libraries(wbik_python PRIVATE wbik::wbik wbik_build_flags)
 target_compile_definitions(wbik_python PRIVATE WBIK_VERSION="${PROJECT_VERSION}")

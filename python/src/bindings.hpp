@@ -183,5 +183,6 @@ void bindKinematics(py::module_& m);
 void bindTasks(py::module_& m);
 void bindIntervals(py::module_& m);
 void bindSolver(py::module_& m);
+void bindTrajectoryRecorder(py::module_& m);
 
 }  // namespace wbik::python

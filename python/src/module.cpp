@@ -13,4 +13,5 @@ PYBIND11_MODULE(wbik, m) {
   wbik::python::bindTasks(m);
   wbik::python::bindIntervals(m);
   wbik::python::bindSolver(m);
+  wbik::python::bindTrajectoryRecorder(m);
 }
