@@ -44,9 +44,10 @@ namespace {
 
 // Values a careless or hostile caller passes: ordinary ones most of the time.
 double anyDouble(FuzzedDataProvider& in, double lo = -2.0, double hi = 2.0) {
-  static const double specials[] = {0.0,     -0.0,     1e-310,   DBL_MIN, DBL_MAX, -DBL_MAX,
-                                    1e306,   -1e306,   1e150,    1e-12,   1.0,     -1.0,
-                                    HUGE_VAL, -HUGE_VAL, std::numeric_limits<double>::quiet_NaN()};
+  static const double specials[] = {
+      0.0,      -0.0,  1e-310,   DBL_MIN,   DBL_MAX,
+      -DBL_MAX, 1e306, -1e306,   1e150,     1e-12,
+      1.0,      -1.0,  HUGE_VAL, -HUGE_VAL, std::numeric_limits<double>::quiet_NaN()};
   switch (in.ConsumeIntegralInRange(0, 7)) {
     case 0:
       return specials[in.ConsumeIntegralInRange<std::size_t>(0, std::size(specials) - 1)];
@@ -116,8 +117,7 @@ wbik::Model anyModel(FuzzedDataProvider& in) {
 
 std::string anyFrame(FuzzedDataProvider& in, const wbik::Model& model) {
   if (in.ConsumeIntegralInRange(0, 15) == 0) return "no_such_frame";
-  return model.frames()[in.ConsumeIntegralInRange<std::size_t>(0, model.frames().size() - 1)]
-      .name;
+  return model.frames()[in.ConsumeIntegralInRange<std::size_t>(0, model.frames().size() - 1)].name;
 }
 
 void addTask(FuzzedDataProvider& in, const wbik::Model& model, wbik::TaskSet& tasks) {
@@ -132,10 +132,9 @@ void addTask(FuzzedDataProvider& in, const wbik::Model& model, wbik::TaskSet& ta
                                             in.ConsumeBool() ? "" : anyFrame(in, model), ax);
       break;
     case 1:
-      task = &tasks.add<wbik::RelativePositionTask>(model, anyFrame(in, model),
-                                                    anyFrame(in, model),
-                                                    in.ConsumeBool() ? "" : anyFrame(in, model),
-                                                    ax);
+      task =
+          &tasks.add<wbik::RelativePositionTask>(model, anyFrame(in, model), anyFrame(in, model),
+                                                 in.ConsumeBool() ? "" : anyFrame(in, model), ax);
       break;
     case 2: {
       std::vector<std::string> dofs;
@@ -207,8 +206,8 @@ void checkedStep(wbik::Solver& solver, const wbik::Model& model, wbik::Data& dat
   const Eigen::VectorXd before = q;
   const wbik::SolverStatus status = solver.step(data, q, dt, held);
   if (!status.ok()) {
-    if (q.size() != before.size() || std::memcmp(q.data(), before.data(),
-                                                 sizeof(double) * std::size_t(q.size())) != 0)
+    if (q.size() != before.size() ||
+        std::memcmp(q.data(), before.data(), sizeof(double) * std::size_t(q.size())) != 0)
       finding("a rejected step changed q");
     return;
   }
@@ -249,7 +248,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
   }
   try {
     cost = std::make_unique<wbik::JointLimitCost>(in.ConsumeIntegralInRange(0, 9) == 0 ? *other
-                                                                                        : *model);
+                                                                                       : *model);
     solver = std::make_unique<wbik::Solver>(*model, tasks, in.ConsumeBool() ? cost.get() : nullptr,
                                             anyOptions(in));
   } catch (const wbik::ModelError&) {
@@ -276,8 +275,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
         case 3: {  // a hostile configuration, then a step from it
           Eigen::VectorXd q_try = q;
           if (nv > 0) q_try[in.ConsumeIntegralInRange(0, nv - 1)] = anyDouble(in);
-          checkedStep(*solver, *model, in.ConsumeIntegralInRange(0, 7) == 0 ? foreign : data,
-                      q_try, 0.002, held);
+          checkedStep(*solver, *model, in.ConsumeIntegralInRange(0, 7) == 0 ? foreign : data, q_try,
+                      0.002, held);
           if (q_try.allFinite()) q = q_try;
           break;
         }
