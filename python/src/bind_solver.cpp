@@ -86,31 +86,31 @@ struct PyTrajectory {
   }
 };
 
+// The Cost interface, also bound again on subclasses whose own overloads would hide it.
+double costValue(const Cost& cost, const Model& model, const Data& data,
+                 const Eigen::Ref<const Eigen::VectorXd>& q) {
+  checkData(model, data);
+  if (q.size() != model.nv()) throw py::value_error("q must have nv entries");
+  return cost.value(model, data, q);
+}
+
+Eigen::VectorXd costGradient(const Cost& cost, const Model& model, const Data& data,
+                             const Eigen::Ref<const Eigen::VectorXd>& q) {
+  checkData(model, data);
+  if (q.size() != model.nv()) throw py::value_error("q must have nv entries");
+  Eigen::VectorXd g(model.nv());
+  cost.gradient(model, data, q, g);
+  return g;
+}
+
 }  // namespace
 
 void bindSolver(py::module_& m) {
   // ---- costs ----
   py::class_<Cost>(m, "Cost")
-      .def(
-          "value",
-          [](const Cost& cost, const Model& model, const Data& data,
-             const Eigen::Ref<const Eigen::VectorXd>& q) {
-            checkData(model, data);
-            if (q.size() != model.nv()) throw py::value_error("q must have nv entries");
-            return cost.value(model, data, q);
-          },
-          py::arg("model"), py::arg("data"), py::arg("q"))
-      .def(
-          "gradient",
-          [](const Cost& cost, const Model& model, const Data& data,
-             const Eigen::Ref<const Eigen::VectorXd>& q) {
-            checkData(model, data);
-            if (q.size() != model.nv()) throw py::value_error("q must have nv entries");
-            Eigen::VectorXd g(model.nv());
-            cost.gradient(model, data, q, g);
-            return g;
-          },
-          py::arg("model"), py::arg("data"), py::arg("q"), "(dH/dq)^T, nv entries")
+      .def("value", &costValue, py::arg("model"), py::arg("data"), py::arg("q"))
+      .def("gradient", &costGradient, py::arg("model"), py::arg("data"), py::arg("q"),
+           "(dH/dq)^T, nv entries")
       .def("frames_read", [](const Cost& cost) -> py::object {
         std::vector<int> frames;
         if (!cost.framesRead(frames)) return py::none();
@@ -120,26 +120,8 @@ void bindSolver(py::module_& m) {
   py::class_<JointLimitCost, Cost>(m, "JointLimitCost")
       .def(py::init<const Model&>(), py::arg("model"))
       // The Cost interface again: the overloads below would hide it.
-      .def(
-          "value",
-          [](const JointLimitCost& cost, const Model& model, const Data& data,
-             const Eigen::Ref<const Eigen::VectorXd>& q) {
-            checkData(model, data);
-            if (q.size() != model.nv()) throw py::value_error("q must have nv entries");
-            return cost.value(model, data, q);
-          },
-          py::arg("model"), py::arg("data"), py::arg("q"))
-      .def(
-          "gradient",
-          [](const JointLimitCost& cost, const Model& model, const Data& data,
-             const Eigen::Ref<const Eigen::VectorXd>& q) {
-            checkData(model, data);
-            if (q.size() != model.nv()) throw py::value_error("q must have nv entries");
-            Eigen::VectorXd g(model.nv());
-            cost.gradient(model, data, q, g);
-            return g;
-          },
-          py::arg("model"), py::arg("data"), py::arg("q"))
+      .def("value", &costValue, py::arg("model"), py::arg("data"), py::arg("q"))
+      .def("gradient", &costGradient, py::arg("model"), py::arg("data"), py::arg("q"))
       .def("set_weights", &JointLimitCost::setWeights, py::arg("weights"))
       .def_property_readonly("weights", &JointLimitCost::weights, py::return_value_policy::copy)
       .def(
