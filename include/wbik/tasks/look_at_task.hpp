@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -180,9 +181,18 @@ inline void LookAtTask::update(const Model& model, const Data& data,
   const Eigen::Vector3d offset = target_position_ - eye_position_;
   const double distance = offset.norm();
   const Eigen::Vector3d& a = axis_;
+  if (distance == std::numeric_limits<double>::infinity()) {
+    // An overflow (target and eye ~1e154 m apart, or an eye gone to infinity) gives no line of
+    // sight: a NaN angle makes the solver reject the step, and zero rows keep the columns the
+    // task does not declare clean. A NaN distance (a NaN target) is the target-at-eye case.
+    alignment_ = GazeAlignment::Regular;
+    sine_ = cosine_ = std::numeric_limits<double>::quiet_NaN();
+    jacobian.topRows<2>().setZero();
+    return;
+  }
   Eigen::Vector3d y;
   if (!(distance > 1e-9)) {
-    // Also reached for a non-finite target: every output stays finite.
+    // Also reached for a NaN target, which the solver refuses: every output stays finite.
     alignment_ = GazeAlignment::TargetAtEye;
     sight_ = a;
     sine_ = 0.0;

@@ -64,9 +64,9 @@ class RelativePositionTask : public VectorTask {
   Eigen::Vector3d point_b_, point_g_;
   Axes axes_;
   std::array<int, 3> rows_;
-  SplitPaths paths_;                      // of frame b and frame g
-  Eigen::Matrix3Xd world_jacobian_;       // J_b - J_g in world coordinates
-  Eigen::Matrix3Xd projection_rotation_;  // J_Rf, world angular velocity of f
+  SplitPaths paths_;                 // of frame b and frame g
+  JointPath projection_path_;        // of the projection frame (empty for the world)
+  Eigen::Matrix3Xd world_jacobian_;  // J_b - J_g in world coordinates
 };
 
 inline RelativePositionTask::RelativePositionTask(const Model& model, std::string_view frame_b,
@@ -83,8 +83,8 @@ inline RelativePositionTask::RelativePositionTask(const Model& model, std::strin
       axes_(axes),
       rows_(axes.indices()),
       paths_(splitPaths(model, frame_b_, frame_g_)),
-      world_jacobian_(Eigen::Matrix3Xd::Zero(3, model.nv())),
-      projection_rotation_(Eigen::Matrix3Xd::Zero(3, model.nv())) {
+      projection_path_(model, projection_frame_),
+      world_jacobian_(Eigen::Matrix3Xd::Zero(3, model.nv())) {
   setModel(model);
   if (!point_b.allFinite() || !point_g.allFinite())
     throw std::invalid_argument("task '" + name() + "': the points must be finite");
@@ -94,7 +94,7 @@ inline RelativePositionTask::RelativePositionTask(const Model& model, std::strin
                                 "difference");
 }
 
-inline void RelativePositionTask::update(const Model& model, const Data& data,
+inline void RelativePositionTask::update(const Model& /*model*/, const Data& data,
                                          Eigen::Ref<Eigen::MatrixXd> jacobian) {
   const Eigen::Vector3d p_b = framePoint(data, frame_b_, point_b_);
   const Eigen::Vector3d p_g = framePoint(data, frame_g_, point_g_);
@@ -112,10 +112,11 @@ inline void RelativePositionTask::update(const Model& model, const Data& data,
   }
   if (projection_frame_ >= 0) {
     // A moving projection frame adds its rotation: d/dt R_f^T d = R_f^T (J_b - J_g + [d]x J_Rf)
-    // qdot.
-    rotationJacobian(model, data, projection_frame_, projection_rotation_);
-    for (Eigen::Index c = 0; c < world_jacobian_.cols(); ++c)
-      world_jacobian_.col(c) += d.cross(projection_rotation_.col(c));
+    // qdot. Only the revolute joints on f's path: elsewhere d x 0 would turn an overflowed d
+    // into NaN in columns the task does not declare.
+    for (const JointPath::Joint& joint : projection_path_.joints())
+      if (joint.revolute)
+        world_jacobian_.col(joint.dof) += joint.multiplier * d.cross(data.joint_axis[joint.joint]);
     const Eigen::Matrix3d& R_f =
         data.frame_pose[static_cast<std::size_t>(projection_frame_)].linear();
     expressInFrame(R_f, world_jacobian_);
