@@ -1,23 +1,26 @@
-#!/ usr / bin / env bash
-#Builds the libFuzzer harnesses of fuzz / (the `fuzz` preset : clang, ASan, UBSan) and runs each
-#for a fixed time.fuzz_urdf starts from models/*.urdf and, when present, ../shared/urdf/*.urdf;
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses of fuzz/ (the `fuzz` preset: clang, ASan, UBSan) and runs each
+# for a fixed time. fuzz_urdf starts from models/*.urdf and, when present, ../shared/urdf/*.urdf;
 # fuzz_solver from nothing. The corpora grow in build/fuzz/corpus/<harness> between runs; a crash
 # leaves its input in build/fuzz/artifacts/ and fails the script.
 #
 #   bash scripts/fuzz.sh                      # each harness for 10 minutes
 #   bash scripts/fuzz.sh --minutes 60         # each for an hour
 #   bash scripts/fuzz.sh --seconds 60 fuzz_solver
+#   bash scripts/fuzz.sh --seconds 60 --seed 1   # the same inputs in the same order (CI)
 #   build/fuzz/fuzz/fuzz_urdf build/fuzz/artifacts/crash-...   # replay one input
 set -euo pipefail
 
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 seconds=600
+seed=0  # libFuzzer's: 0 picks a new one each run
 harnesses=()
 while (($#)); do
   case "$1" in
     --minutes) seconds=$(($2 * 60)); shift 2 ;;
     --seconds) seconds=$2; shift 2 ;;
-    -h | --help) sed -n '2,11s/^# \{0,1\}//p' "$0"; exit 0 ;;
+    --seed) seed=$2; shift 2 ;;
+    -h | --help) sed -n '2,12s/^# \{0,1\}//p' "$0"; exit 0 ;;
     fuzz_urdf | fuzz_solver) harnesses+=("$1"); shift ;;
     *) echo "fuzz.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
@@ -46,8 +49,8 @@ for h in "${harnesses[@]}"; do
     max_len=262144
     extra=()
   fi
-  echo "fuzz.sh: $h for ${seconds}s (corpus $corpus${seeds:+, seeds ${seeds[*]}})"
-  if ! "$root/fuzz/$h" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2560 \
+  echo "fuzz.sh: $h for ${seconds}s, seed $seed (corpus $corpus${seeds:+, seeds ${seeds[*]}})"
+  if ! "$root/fuzz/$h" -seed="$seed" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2560 \
       -max_len="$max_len" "${extra[@]}" -print_final_stats=1 -artifact_prefix="$root/artifacts/$h-" \
       "$corpus" "${seeds[@]}" 2>"$root/$h.log"; then
     echo "fuzz.sh: $h found a failure; see $root/$h.log and $root/artifacts/" >&2
