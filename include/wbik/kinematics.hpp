@@ -363,6 +363,30 @@ inline bool jacobianArgumentsValid(const Model& model, const Data& data, int fra
 
 }  // namespace detail
 
+namespace detail {
+
+// The bodies of addPointJacobian and rotationJacobian, for callers that checked the arguments
+// (jacobianArgumentsValid) once for several of them.
+template <typename Jacobian>
+inline void addPointJacobianUnchecked(const Model& model, const Data& data, int frame,
+                                      const Eigen::Vector3d& point, double scale, Jacobian&& J) {
+  if (frame < 0) return;  // a point fixed to the world does not move
+  const Eigen::Vector3d p = data.frame_pose[static_cast<std::size_t>(frame)] * point;
+  forEachJointOnPath(model, frame, [&](std::size_t u) {
+    addPointColumn(data, JointPath::describe(model, u), p, scale, J);
+  });
+}
+template <typename Jacobian>
+inline void addRotationJacobianUnchecked(const Model& model, const Data& data, int frame,
+                                         Jacobian&& J) {
+  forEachJointOnPath(model, frame, [&](std::size_t u) {
+    if (model.jointTypes()[u] == ElementaryJointType::Revolute)
+      J.col(model.jointDofs()[u]) += model.mimicMultipliers()[u] * data.joint_axis[u];
+  });
+}
+
+}  // namespace detail
+
 /// J += scale * (world-frame translational Jacobian of the point `point`, given in frame
 /// `frame`'s coordinates and fixed to it). Touches only the columns on the frame's path to the
 /// root, so that differences of Jacobians (relative positions) need no temporaries. False (J
@@ -371,11 +395,7 @@ inline bool addPointJacobian(const Model& model, const Data& data, int frame,
                              const Eigen::Vector3d& point, double scale,
                              Eigen::Ref<Eigen::Matrix3Xd> J) {
   if (!detail::jacobianArgumentsValid(model, data, frame, J.cols())) return false;
-  if (frame < 0) return true;  // a point fixed to the world does not move
-  const Eigen::Vector3d p = data.frame_pose[static_cast<std::size_t>(frame)] * point;
-  detail::forEachJointOnPath(model, frame, [&](std::size_t u) {
-    detail::addPointColumn(data, JointPath::describe(model, u), p, scale, J);
-  });
+  detail::addPointJacobianUnchecked(model, data, frame, point, scale, J);
   return true;
 }
 
@@ -431,7 +451,8 @@ inline bool pointJacobian(const Model& model, const Data& data, int frame,
                           const Eigen::Vector3d& point, Eigen::Ref<Eigen::Matrix3Xd> J) {
   if (!detail::jacobianArgumentsValid(model, data, frame, J.cols())) return false;
   J.setZero();
-  return addPointJacobian(model, data, frame, point, 1.0, J);
+  detail::addPointJacobianUnchecked(model, data, frame, point, 1.0, J);
+  return true;
 }
 
 /// rows += scale * D * J_R(frame), J_R the world-frame rotational Jacobian: the angular
@@ -469,10 +490,7 @@ inline bool rotationJacobian(const Model& model, const Data& data, int frame,
                              Eigen::Ref<Eigen::Matrix3Xd> J) {
   if (!detail::jacobianArgumentsValid(model, data, frame, J.cols())) return false;
   J.setZero();
-  detail::forEachJointOnPath(model, frame, [&](std::size_t u) {
-    if (model.jointTypes()[u] == ElementaryJointType::Revolute)
-      J.col(model.jointDofs()[u]) += model.mimicMultipliers()[u] * data.joint_axis[u];
-  });
+  detail::addRotationJacobianUnchecked(model, data, frame, J);
   return true;
 }
 
@@ -481,8 +499,10 @@ inline bool rotationJacobian(const Model& model, const Data& data, int frame,
 inline bool frameJacobian(const Model& model, const Data& data, int frame,
                           Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> J) {
   if (!detail::jacobianArgumentsValid(model, data, frame, J.cols())) return false;
-  pointJacobian(model, data, frame, Eigen::Vector3d::Zero(), J.topRows<3>());
-  rotationJacobian(model, data, frame, J.bottomRows<3>());
+  J.setZero();
+  detail::addPointJacobianUnchecked(model, data, frame, Eigen::Vector3d::Zero(), 1.0,
+                                    J.topRows<3>());
+  detail::addRotationJacobianUnchecked(model, data, frame, J.bottomRows<3>());
   return true;
 }
 
