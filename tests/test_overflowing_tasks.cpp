@@ -120,4 +120,45 @@ TEST(OverflowingTasks, LookAtATargetBeyondTheRangeOfTheDistanceIsRejected) {
   expectRejectedUnchanged(model, tasks, Eigen::VectorXd::Zero(model.nv()));
 }
 
+TEST(OverflowingTasks, AMimicJointOverflowedByAFiniteCoordinateIsAnInvalidConfiguration) {
+  // base -- leader (continuous z) -- upper -- follower (continuous y, 1e300 x leader) -- lower.
+  // q = 1e10 is finite, the follower's angle is not: its NaN sine and cosine made a NaN rotation,
+  // which a task projecting into the follower's frame spread into columns it does not declare.
+  wbik::ModelBuilder b;
+  b.addLink({"base"});
+  for (const char* link : {"upper", "lower"})
+    b.addLink({link, 1.0, Eigen::Vector3d(0.05, 0, 0), Eigen::Matrix3d::Identity() * 0.01});
+  wbik::JointSpec leader;
+  leader.name = "leader";
+  leader.type = wbik::JointType::Continuous;
+  leader.parent = "base";
+  leader.child = "upper";
+  leader.axis = Eigen::Vector3d::UnitZ();
+  b.addJoint(leader);
+  wbik::JointSpec follower = leader;
+  follower.name = "follower";
+  follower.parent = "upper";
+  follower.child = "lower";
+  follower.axis = Eigen::Vector3d::UnitY();
+  follower.origin = Eigen::Isometry3d(Eigen::Translation3d(0.3, 0, 0));
+  follower.mimic = wbik::MimicSpec{"leader", 1e300, 0.0};
+  b.addJoint(follower);
+  const wbik::Model model = b.build();
+
+  wbik::TaskSet tasks;
+  tasks
+      .add<wbik::RelativePositionTask>(model, "lower", Eigen::Vector3d(0.1, 0, 0), "lower",
+                                       Eigen::Vector3d::Zero(), "lower")
+      .setReference(Eigen::Vector3d(0.1, 0, 0));
+  wbik::Solver solver(model, tasks, nullptr);
+  wbik::Data data(model);
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(model.nv(), 1e10);
+  Eigen::VectorXd q = q0;
+  EXPECT_EQ(solver.step(data, q, 0.002).code, wbik::StepCode::InvalidConfiguration);
+  EXPECT_TRUE(bitwiseEqual(q, q0));
+  // Within range the same set-up steps.
+  q.setConstant(1e-301);
+  EXPECT_TRUE(solver.step(data, q, 0.002).ok());
+}
+
 }  // namespace

@@ -48,7 +48,7 @@ struct SolverOptions {
 
 enum class StepCode {
   Ok,
-  InvalidConfiguration,  // q has the wrong size or a non-finite entry
+  InvalidConfiguration,  // q has the wrong size or a non-finite entry, or overflows a mimic joint
   InvalidReference,      // a task's reference is NaN/Inf or out of its range
   InvalidTimeStep,       // dt is not a positive finite number
   InvalidVelocity,       // held-out velocities have the wrong size or a non-finite entry
@@ -65,7 +65,7 @@ inline const char* toString(StepCode code) {
     case StepCode::Ok:
       return "ok";
     case StepCode::InvalidConfiguration:
-      return "invalid configuration (size or non-finite entry)";
+      return "invalid configuration (size, non-finite entry or mimic overflow)";
     case StepCode::InvalidReference:
       return "invalid task reference (non-finite or out of range)";
     case StepCode::InvalidTimeStep:
@@ -138,6 +138,11 @@ class Solver {
       set->gradient_only.reserve(static_cast<std::size_t>(nv));
     }
     held_columns_.reserve(static_cast<std::size_t>(nv));
+    for (int j = 0; j < model.numJoints(); ++j) {
+      const std::size_t u = static_cast<std::size_t>(j);
+      if (model.mimicMultipliers()[u] != 1.0 || model.mimicOffsets()[u] != 0.0)
+        mimic_joints_.push_back(j);
+    }
     active_weight_.setZero(nv);
     inverse_velocity_limit_ = model.velocityLimits().cwiseInverse();  // 0 for an infinite limit
     clamp_lower_.setZero(nv);
@@ -239,6 +244,11 @@ class Solver {
     }
 
     forwardKinematics(model_, data, q, kinematics_);
+    // A finite q can overflow a mimic joint (multiplier * q + offset): its sine and cosine would
+    // be NaN, and a NaN rotation spreads into every column a task multiplies by it.
+    for (int j : mimic_joints_)
+      if (!std::isfinite(data.joint_position[j]))
+        return fail(status, StepCode::InvalidConfiguration);
     // From here on a failure goes through reject(), which undoes what the step changed.
     tasks_.resetCommands();
     const int m = tasks_.update(model_, data, jacobian_);
@@ -589,6 +599,7 @@ class Solver {
   std::vector<bool> written_;
   ColumnSet step_columns_, solve_columns_;
   std::vector<int> held_columns_;
+  std::vector<int> mimic_joints_;  // joints whose position is not their coordinate
   Eigen::VectorXd active_weight_, clamp_lower_, clamp_upper_;
   Eigen::VectorXd inverse_velocity_limit_;
   Eigen::MatrixXd jacobian_;
