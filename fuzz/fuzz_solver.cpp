@@ -31,7 +31,9 @@
 #include "wbik/tasks/attitude_2d_task.hpp"
 #include "wbik/tasks/center_of_mass_task.hpp"
 #include "wbik/tasks/joint_task.hpp"
+#include "wbik/tasks/look_at_task.hpp"
 #include "wbik/tasks/orientation_task.hpp"
+#include "wbik/tasks/pose_task.hpp"
 #include "wbik/tasks/position_task.hpp"
 #include "wbik/tasks/relative_position_task.hpp"
 
@@ -126,7 +128,7 @@ void addTask(FuzzedDataProvider& in, const wbik::Model& model, wbik::TaskSet& ta
   const Axes axes[] = {Axes(), Axes{Axis::X}, Axes{Axis::Y, Axis::Z}};
   const Axes ax = axes[in.ConsumeIntegralInRange(0, 2)];
   wbik::Task* task = nullptr;
-  switch (in.ConsumeIntegralInRange(0, 6)) {
+  switch (in.ConsumeIntegralInRange(0, 8)) {
     case 0:
       task = &tasks.add<wbik::PositionTask>(model, anyFrame(in, model), anyVector3(in),
                                             in.ConsumeBool() ? "" : anyFrame(in, model), ax);
@@ -152,6 +154,19 @@ void addTask(FuzzedDataProvider& in, const wbik::Model& model, wbik::TaskSet& ta
     case 5:
       task = &tasks.add<wbik::CenterOfMassTask>(model, ax);
       break;
+    case 6:
+      task = &tasks.add<wbik::PoseTask>(model, anyFrame(in, model), anyVector3(in),
+                                        in.ConsumeBool() ? "" : anyFrame(in, model), ax,
+                                        axes[in.ConsumeIntegralInRange(0, 2)]);
+      break;
+    case 7: {
+      std::vector<wbik::FramePoint> targets;
+      for (int k = in.ConsumeIntegralInRange(0, 2); k > 0; --k)
+        targets.push_back({in.ConsumeBool() ? "" : anyFrame(in, model), anyVector3(in)});
+      task = &tasks.add<wbik::LookAtTask>(model, anyFrame(in, model), anyVector3(in),
+                                          anyVector3(in), targets);
+      break;
+    }
     default:
       task = &tasks.add<wbik::OrientationTask>(model, anyFrame(in, model));
       break;
@@ -183,6 +198,8 @@ void setReference(FuzzedDataProvider& in, wbik::Task& task) {
     v->setReference(anyVector(in, n));
   } else if (auto* a = dynamic_cast<wbik::AxisTask*>(&task)) {
     a->setReferenceAxis(anyVector3(in));
+  } else if (auto* l = dynamic_cast<wbik::LookAtTask*>(&task)) {
+    l->setReference(anyVector3(in));
   } else if (auto* o = dynamic_cast<wbik::OrientationTask*>(&task)) {
     o->setReference(Eigen::Quaterniond(anyDouble(in), anyDouble(in), anyDouble(in), anyDouble(in)));
   }
