@@ -10,6 +10,7 @@ pybind11_add_module(wbik_python NO_EXTRAS
   src/bind_intervals.cpp
   src/bind_solver.cpp
   src/bind_trajectory_recorder.cpp
+  src/bind_collision.cpp
 )
 target_link_libraries(wbik_python PRIVATE wbik::wbik wbik_build_flags)
 target_compile_definitions(wbik_python PRIVATE WBIK_VERSION="${PROJECT_VERSION}")
@@ -32,6 +33,9 @@ if(WBIK_BUILD_TESTS)
     "WBIK_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     "WBIK_MODELS_DIR=${WBIK_MODELS_DIR}"
     "MPLBACKEND=Agg")
+  if(DEFINED WBIK_SHARED_URDF_DIR)  # the real robots' URDFs (tests/CMakeLists.txt); may be absent
+    list(APPEND wbik_python_test_env "WBIK_SHARED_URDF_DIR=${WBIK_SHARED_URDF_DIR}")
+  endif()
   if(TARGET pouring)
     list(APPEND wbik_python_test_env "WBIK_POURING_BINARY=$<TARGET_FILE:pouring>")
   endif()

@@ -135,6 +135,35 @@ void bindTasks(py::module_& m) {
                ", fallback_axis=" + optionalAxisRepr(o.fallback_axis) + ")";
       });
 
+  py::class_<FramePoint>(m, "FramePoint")
+      .def(py::init([](std::string frame, const Eigen::Vector3d& point) {
+             return FramePoint{std::move(frame), point};
+           }),
+           py::arg("frame") = "", py::arg("point") = Eigen::Vector3d::Zero().eval(),
+           "point in the coordinates of frame ('' = world); a str alone is the frame's origin.")
+      .def_readwrite("frame", &FramePoint::frame)
+      .def_readwrite("point", &FramePoint::point)
+      .def("__repr__", [](const FramePoint& p) {
+        return "FramePoint(frame=" + reprOf(py::cast(p.frame)) +
+               ", point=" + reprOf(py::cast(p.point).attr("tolist")()) + ")";
+      });
+  py::implicitly_convertible<py::str, FramePoint>();
+
+  py::enum_<GazeAlignment>(m, "GazeAlignment")
+      .value("REGULAR", GazeAlignment::Regular)
+      .value("ALIGNED", GazeAlignment::Aligned)
+      .value("OPPOSITE", GazeAlignment::Opposite)
+      .value("TARGET_AT_EYE", GazeAlignment::TargetAtEye);
+
+  py::class_<LookAtOptions>(m, "LookAtOptions")
+      .def(py::init<>())
+      .def_readwrite("singular_angle", &LookAtOptions::singular_angle)
+      .def_readwrite("fallback_axis", &LookAtOptions::fallback_axis)
+      .def("__repr__", [](const LookAtOptions& o) {
+        return "LookAtOptions(singular_angle=" + reprOf(py::cast(o.singular_angle)) +
+               ", fallback_axis=" + optionalAxisRepr(o.fallback_axis) + ")";
+      });
+
   // ---- the task interface ----
   py::class_<Task>(m, "Task")
       .def_property_readonly("name", &Task::name)
@@ -329,6 +358,88 @@ void bindTasks(py::module_& m) {
            "Every coordinate, in the model's order.")
       .def_property_readonly("coordinates", &JointTask::coordinates);
 
+  py::class_<PoseTask, VectorTask> pose(m, "PoseTask");
+  pose.def(py::init<const Model&, std::string_view, const Eigen::Vector3d&, std::string_view, Axes,
+                    Axes>(),
+           py::arg("model"), py::arg("frame"), py::arg("point_in_frame") = zero,
+           py::arg("expressed_in") = "", py::arg("position_axes") = Axes(),
+           py::arg("rotation_axes") = Axes(), py::keep_alive<1, 2>())
+      // Both set_reference overloads: defining one here would hide VectorTask's.
+      .def(
+          "set_reference",
+          [](PoseTask& task, const Eigen::Isometry3d& pose) { task.setReference(pose); },
+          py::arg("pose"),
+          "Both parts from a 4x4 pose of the frame in expressed_in's coordinates: the position "
+          "reference is pose @ point_in_frame on position_axes, the rotation reference its "
+          "rotation block.")
+      .def(
+          "set_reference",
+          [](PoseTask& task, const Eigen::Ref<const Eigen::VectorXd>& position) {
+            task.setReference(position);
+          },
+          py::arg("reference"),
+          "The position reference only (command_size = position_rows values); ValueError on a "
+          "size mismatch.")
+      .def(
+          "set_rotation_reference",
+          [](PoseTask& task, const Eigen::Matrix3d& rotation) {
+            task.setRotationReference(rotation);
+          },
+          py::arg("rotation"), "A 3x3 rotation; ValueError if a finite matrix is not one.")
+      .def(
+          "set_rotation_reference_quaternion",
+          [](PoseTask& task, double w, double x, double y, double z) {
+            task.setRotationReference(Eigen::Quaterniond(w, x, y, z));
+          },
+          py::arg("w"), py::arg("x"), py::arg("y"), py::arg("z"),
+          "The quaternion w + xi + yj + zk, normalised; ValueError for a zero quaternion.")
+      .def_property_readonly("rotation_reference", &PoseTask::rotationReference,
+                             py::return_value_policy::copy)
+      .def_property_readonly("rotation_command", &PoseTask::rotationCommand,
+                             py::return_value_policy::copy)
+      .def("set_rotation_command", &PoseTask::setRotationCommand, py::arg("rotation"))
+      .def_property_readonly("rotation", &PoseTask::rotation, py::return_value_policy::copy,
+                             "R_r^T R_f cached by the last update()")
+      .def_property_readonly("position", &PoseTask::position, py::return_value_policy::copy,
+                             "The point in expressed_in's coordinates (all three axes), cached "
+                             "by the last update()")
+      .def_property_readonly("frame", &PoseTask::frame)
+      .def_property_readonly("reference_frame", &PoseTask::referenceFrame)
+      .def_property_readonly("point_in_frame", &PoseTask::pointInFrame,
+                             py::return_value_policy::copy)
+      .def_property_readonly("position_axes", &PoseTask::positionAxes)
+      .def_property_readonly("rotation_axes", &PoseTask::rotationAxes)
+      .def_property_readonly("position_rows", &PoseTask::positionRows);
+
+  py::class_<LookAtTask, Task> look_at(m, "LookAtTask");
+  look_at
+      .def(py::init<const Model&, std::string_view, const Eigen::Vector3d&, const Eigen::Vector3d&,
+                    const std::vector<FramePoint>&, const LookAtOptions&>(),
+           py::arg("model"), py::arg("frame"), py::arg("body_axis"), py::arg("eye_in_frame") = zero,
+           py::arg("targets") = std::vector<FramePoint>{}, py::arg("options") = LookAtOptions{},
+           py::keep_alive<1, 2>())
+      .def("set_reference", &LookAtTask::setReference, py::arg("point"),
+           "The world target (no target frames) or the world offset from the targets' mean. A "
+           "non-finite point is kept and makes the next step report INVALID_REFERENCE.")
+      .def_property_readonly("reference", &LookAtTask::reference, py::return_value_policy::copy)
+      .def_property_readonly("command", &LookAtTask::command, py::return_value_policy::copy)
+      .def("set_command", &LookAtTask::setCommand, py::arg("point"))
+      .def_property_readonly("frame", &LookAtTask::frame)
+      .def_property_readonly("body_axis", &LookAtTask::bodyAxis, py::return_value_policy::copy)
+      .def_property_readonly("eye_in_frame", &LookAtTask::eyeInFrame, py::return_value_policy::copy)
+      .def_property_readonly("eye_position", &LookAtTask::eyePosition,
+                             py::return_value_policy::copy)
+      .def_property_readonly("target_position", &LookAtTask::targetPosition,
+                             py::return_value_policy::copy)
+      .def_property_readonly("current_axis", &LookAtTask::currentAxis,
+                             py::return_value_policy::copy)
+      .def_property_readonly("line_of_sight", &LookAtTask::lineOfSight,
+                             py::return_value_policy::copy)
+      .def_property_readonly("angle", &LookAtTask::angle, "phi of the last update(), in [0, pi]")
+      .def_property_readonly("alignment", &LookAtTask::alignment)
+      .def_property_readonly("auxiliary_rotation", &LookAtTask::auxiliaryRotation,
+                             py::return_value_policy::copy);
+
   // ---- the task set ----
   py::class_<TaskSet> task_set(m, "TaskSet");
   task_set.def(py::init<>());
@@ -346,6 +457,15 @@ void bindTasks(py::module_& m) {
   addFactory<Attitude2DTask, std::string_view, const Eigen::Vector3d&, const Attitude2DOptions&>(
       task_set, attitude_2d, "add_attitude_2d_task", py::arg("frame"),
       py::arg("body_axis") = unit_z, py::arg("options") = Attitude2DOptions{});
+  addFactory<PoseTask, std::string_view, const Eigen::Vector3d&, std::string_view, Axes, Axes>(
+      task_set, pose, "add_pose_task", py::arg("frame"), py::arg("point_in_frame") = zero,
+      py::arg("expressed_in") = "", py::arg("position_axes") = Axes(),
+      py::arg("rotation_axes") = Axes());
+  addFactory<LookAtTask, std::string_view, const Eigen::Vector3d&, const Eigen::Vector3d&,
+             const std::vector<FramePoint>&, const LookAtOptions&>(
+      task_set, look_at, "add_look_at_task", py::arg("frame"), py::arg("body_axis"),
+      py::arg("eye_in_frame") = zero, py::arg("targets") = std::vector<FramePoint>{},
+      py::arg("options") = LookAtOptions{});
   addFactory<CenterOfMassTask, Axes>(task_set, center_of_mass, "add_center_of_mass_task",
                                      py::arg("axes") = Axes());
   addFactory<JointTask, const std::vector<std::string>&>(task_set, joint, "add_joint_task",

@@ -184,5 +184,6 @@ void bindTasks(py::module_& m);
 void bindIntervals(py::module_& m);
 void bindSolver(py::module_& m);
 void bindTrajectoryRecorder(py::module_& m);
+void bindCollision(py::module_& m);  // after bindSolver: needs the Cost base
 
 }  // namespace wbik::python

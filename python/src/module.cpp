@@ -14,4 +14,5 @@ PYBIND11_MODULE(wbik, m) {
   wbik::python::bindIntervals(m);
   wbik::python::bindSolver(m);
   wbik::python::bindTrajectoryRecorder(m);
+  wbik::python::bindCollision(m);
 }

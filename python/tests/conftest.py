@@ -12,6 +12,8 @@ import wbik
 SOURCE_DIR = Path(os.environ.get("WBIK_SOURCE_DIR", Path(__file__).resolve().parents[2]))
 MODELS_DIR = Path(os.environ.get("WBIK_MODELS_DIR", SOURCE_DIR / "models"))
 ASIMO = MODELS_DIR / "asimo21.urdf"
+# The real robots' URDFs beside the clone (tests skip when they are absent).
+SHARED_URDF_DIR = Path(os.environ.get("WBIK_SHARED_URDF_DIR", SOURCE_DIR.parent / "shared" / "urdf"))
 
 ARM_URDF = """<?xml version="1.0"?>
 <robot name="arm">
