@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """The cost of the Python bindings: per pouring step, the time of solver.step() called from a
-Python loop against the same steps run by a C++ loop in the module (wbik._time_steps), and the
-speed-up of two threads with one shared Model and their own Data and solvers, for the pouring
-step and for a step whose C++ part dominates (200 task rows).
+Python loop against the same steps run by a C++ loop in the module (wbik._time_steps); the same
+for a step whose cost is a WeightedCostSum of JointLimitCost and CollisionCost (a 5-link chain
+beside a ball); and the speed-up of two threads with one shared Model and their own Data and
+solvers, for the pouring step and for a step whose C++ part dominates (200 task rows).
 
     PYTHONPATH=build/release/python /usr/bin/python3 bench/python_bindings.py
 
@@ -61,6 +62,54 @@ def overhead(model, steps, repeats):
         best_cpp = min(best_cpp, wbik._time_steps(s.solver, s.data, s.q, s.settings.dt, steps))
         s.q[:] = q0
         best_python = min(best_python, python_loop(s.solver, s.data, s.q, s.settings.dt, steps))
+    return best_python / steps, best_cpp / steps
+
+
+def collision_set_up(links=5, length=0.25):
+    """A planar chain of capsules whose tip holds its place beside a ball inside the safety
+    distance: the solver's cost is a WeightedCostSum of JointLimitCost and CollisionCost."""
+    import wbik.collision as wc
+    joints = "".join(
+        '<link name="l%d"/><joint name="j%d" type="revolute"><parent link="%s"/>'
+        '<child link="l%d"/><origin xyz="%g 0 0"/><axis xyz="0 0 1"/>'
+        '<limit lower="-2.6" upper="2.6" effort="1" velocity="2"/></joint>'
+        % (i, i, "base" if i == 0 else "l%d" % (i - 1), i, 0.0 if i == 0 else length)
+        for i in range(links))
+    tip = ('<link name="tip"/><joint name="tip_joint" type="fixed"><parent link="l%d"/>'
+           '<child link="tip"/><origin xyz="%g 0 0"/></joint>' % (links - 1, length))
+    model = wbik.load_urdf_string('<robot name="chain"><link name="base"/>%s%s</robot>'
+                                  % (joints, tip))
+    shapes = wc.CollisionModel(model)
+    along_x = np.eye(4)
+    along_x[:3, :3] = wbik.axis_rotation([0.0, 1.0, 0.0], np.pi / 2)
+    along_x[0, 3] = length / 2
+    for i in range(links):
+        shapes.add_shape("link%d" % i, "l%d" % i, wc.Shape.capsule(0.03, length), along_x)
+    q = np.array([0.5] + [-0.25] * (links - 1))
+    data = wbik.Data(model)
+    wbik.forward_kinematics(model, data, q)
+    mid = 0.5 * (data.frame_pose[model.frame_index("l2")][:3, 3] +
+                 data.frame_pose[model.frame_index("l3")][:3, 3])
+    ball = np.eye(4)
+    ball[:3, 3] = mid + 0.15 * np.array([-mid[1], mid[0], 0.0]) / np.linalg.norm(mid[:2])
+    shapes.add_obstacle("ball", wc.Shape.sphere(0.08), ball)
+    tasks = wbik.TaskSet()
+    tasks.add_position_task(model, "tip", axes="xy").set_reference(
+        data.frame_pose[model.frame_index("tip")][:2, 3])
+    terms = [wbik.JointLimitCost(model), wbik.CollisionCost(model, shapes, 0.1, 1.0)]
+    cost = wbik.WeightedCostSum(model).add(terms[0], 1.0).add(terms[1], 50.0)
+    return wbik.Solver(model, tasks, cost), data, q, cost
+
+
+def collision_overhead(steps, repeats):
+    solver, data, q0, _ = collision_set_up()
+    q = q0.copy()
+    best_python = best_cpp = float("inf")
+    for _ in range(repeats):
+        q[:] = q0
+        best_cpp = min(best_cpp, wbik._time_steps(solver, data, q, 0.01, steps))
+        q[:] = q0
+        best_python = min(best_python, python_loop(solver, data, q, 0.01, steps))
     return best_python / steps, best_cpp / steps
 
 
@@ -153,6 +202,10 @@ def main(argv=None):
     python_step, cpp_step = overhead(model, a.steps, a.repeats)
     print("pouring step, C++ loop:     %.3f us" % (1e6 * cpp_step))
     print("pouring step, Python loop:  %.3f us" % (1e6 * python_step))
+    print("binding overhead per step:  %.3f us" % (1e6 * (python_step - cpp_step)))
+    python_step, cpp_step = collision_overhead(a.steps, a.repeats)
+    print("collision step, C++ loop:    %.3f us" % (1e6 * cpp_step))
+    print("collision step, Python loop: %.3f us" % (1e6 * python_step))
     print("binding overhead per step:  %.3f us" % (1e6 * (python_step - cpp_step)))
     serial, parallel = threads(model, a.steps, a.repeats)
     print("two pouring loops: serial %.3f s, two threads %.3f s, speed-up %.2fx" % (

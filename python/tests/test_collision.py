@@ -4,6 +4,7 @@ WeightedCostSum against their formulas and central differences, lifetimes, and c
 that keep a clearance."""
 
 import gc
+import importlib.util
 import math
 
 import numpy as np
@@ -504,3 +505,15 @@ def test_the_collision_example_of_the_docs_runs(tmp_path, capsys):
     np.testing.assert_allclose(names["collision"].collision_model.shapes[names["table"]].placement,
                                table_poses[-1])
     assert np.abs(names["q"]).max() > 0.0  # it stepped
+
+
+def test_the_collision_case_of_the_binding_benchmark():
+    spec = importlib.util.spec_from_file_location(
+        "python_bindings", SOURCE_DIR / "bench" / "python_bindings.py")
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    solver, data, q, cost = bench.collision_set_up()
+    wbik.forward_kinematics(solver.model, data, q)
+    assert cost.value(solver.model, data, q) > 0.0  # a pair is inside the safety distance
+    python_step, cpp_step = bench.collision_overhead(200, 1)
+    assert python_step > 0.0 and cpp_step > 0.0
