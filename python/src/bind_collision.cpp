@@ -154,15 +154,28 @@ void bindCollision(py::module_& m) {
       .def(py::init<>())
       .def_readwrite("tolerance", &collision::GjkOptions::tolerance)
       .def_readwrite("overlap_distance", &collision::GjkOptions::overlap_distance)
-      .def_readwrite("max_iterations", &collision::GjkOptions::max_iterations);
+      .def_readwrite("max_iterations", &collision::GjkOptions::max_iterations)
+      .def("__repr__", [](const collision::GjkOptions& o) {
+        return "GjkOptions(tolerance=" + doubleRepr(o.tolerance) +
+               ", overlap_distance=" + doubleRepr(o.overlap_distance) +
+               ", max_iterations=" + std::to_string(o.max_iterations) + ")";
+      });
   py::class_<collision::PenetrationOptions>(c, "PenetrationOptions")
       .def(py::init<>())
       .def_readwrite("tolerance", &collision::PenetrationOptions::tolerance)
-      .def_readwrite("max_iterations", &collision::PenetrationOptions::max_iterations);
+      .def_readwrite("max_iterations", &collision::PenetrationOptions::max_iterations)
+      .def("__repr__", [](const collision::PenetrationOptions& o) {
+        return "PenetrationOptions(tolerance=" + doubleRepr(o.tolerance) +
+               ", max_iterations=" + std::to_string(o.max_iterations) + ")";
+      });
   py::class_<DistanceOptions>(c, "DistanceOptions")
       .def(py::init<>())
       .def_readwrite("gjk", &DistanceOptions::gjk)
-      .def_readwrite("penetration", &DistanceOptions::penetration);
+      .def_readwrite("penetration", &DistanceOptions::penetration)
+      .def("__repr__", [](const DistanceOptions& o) {
+        return "DistanceOptions(gjk=" + reprOf(py::cast(o.gjk)) +
+               ", penetration=" + reprOf(py::cast(o.penetration)) + ")";
+      });
 
   py::class_<DistanceResult>(c, "DistanceResult")
       .def(py::init<>())
@@ -188,7 +201,12 @@ void bindCollision(py::module_& m) {
       .def_readonly("on_first", &collision::SegmentClosestPoints::on_first)
       .def_readonly("on_second", &collision::SegmentClosestPoints::on_second)
       .def_readonly("s", &collision::SegmentClosestPoints::s)
-      .def_readonly("t", &collision::SegmentClosestPoints::t);
+      .def_readonly("t", &collision::SegmentClosestPoints::t)
+      .def("__repr__", [](const collision::SegmentClosestPoints& p) {
+        return "SegmentClosestPoints(on_first=" + vectorRepr(p.on_first) +
+               ", on_second=" + vectorRepr(p.on_second) + ", s=" + doubleRepr(p.s) +
+               ", t=" + doubleRepr(p.t) + ")";
+      });
   c.def("segment_closest_points", &collision::segmentClosestPoints, py::arg("p1"), py::arg("q1"),
         py::arg("p2"), py::arg("q2"),
         "Minimises |p1 + s (q1 - p1) - p2 - t (q2 - p2)| over s, t in [0, 1].");
@@ -216,13 +234,22 @@ void bindCollision(py::module_& m) {
       .def_readonly("frame", &collision::ShapeGroup::frame)
       .def_readonly("center", &collision::ShapeGroup::center)
       .def_readonly("radius", &collision::ShapeGroup::radius)
-      .def_readonly("shapes", &collision::ShapeGroup::shapes);
+      .def_readonly("shapes", &collision::ShapeGroup::shapes)
+      .def("__repr__", [](const collision::ShapeGroup& g) {
+        return "ShapeGroup(frame=" + std::to_string(g.frame) + ", center=" + vectorRepr(g.center) +
+               ", radius=" + doubleRepr(g.radius) + ", shapes=" + reprOf(py::cast(g.shapes)) + ")";
+      });
 
   py::class_<collision::GroupPair>(c, "GroupPair")
       .def_readonly("first_group", &collision::GroupPair::first_group)
       .def_readonly("second_group", &collision::GroupPair::second_group)
       .def_readonly("begin", &collision::GroupPair::begin)
-      .def_readonly("end", &collision::GroupPair::end);
+      .def_readonly("end", &collision::GroupPair::end)
+      .def("__repr__", [](const collision::GroupPair& p) {
+        return "GroupPair(first_group=" + std::to_string(p.first_group) +
+               ", second_group=" + std::to_string(p.second_group) +
+               ", begin=" + std::to_string(p.begin) + ", end=" + std::to_string(p.end) + ")";
+      });
 
   py::class_<collision::SkippedGeometry>(c, "SkippedGeometry")
       .def_readonly("link", &collision::SkippedGeometry::link)
@@ -363,7 +390,12 @@ void bindCollision(py::module_& m) {
           py::arg("shape"), py::arg("pose"),
           "Moves an obstacle (index or name) between steps; False if it is not an obstacle.")
       .def_property_readonly("safety_distance", &CollisionCost::safetyDistance)
-      .def_property_readonly("weight", &CollisionCost::weight);
+      .def_property_readonly("weight", &CollisionCost::weight)
+      .def("__repr__", [](const CollisionCost& cost) {
+        return "CollisionCost(safety_distance=" + doubleRepr(cost.safetyDistance()) +
+               ", weight=" + doubleRepr(cost.weight()) + ", " +
+               std::to_string(cost.collisionModel().pairs().size()) + " pairs)";
+      });
 
   py::class_<PyWeightedCostSum, Cost>(m, "WeightedCostSum")
       .def(py::init<const Model&>(), py::arg("model"))
@@ -384,7 +416,10 @@ void bindCollision(py::module_& m) {
       .def("__len__", [](const PyWeightedCostSum& sum) { return sum.size(); })
       .def_property_readonly("size", [](const PyWeightedCostSum& sum) { return sum.size(); })
       .def("value", &checkedValue, py::arg("model"), py::arg("data"), py::arg("q"))
-      .def("gradient", &checkedGradient, py::arg("model"), py::arg("data"), py::arg("q"));
+      .def("gradient", &checkedGradient, py::arg("model"), py::arg("data"), py::arg("q"))
+      .def("__repr__", [](const PyWeightedCostSum& sum) {
+        return "WeightedCostSum(" + std::to_string(sum.size()) + " terms)";
+      });
 }
 
 }  // namespace wbik::python

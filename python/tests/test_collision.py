@@ -151,6 +151,9 @@ def test_boxes_and_cylinders_against_closed_forms():
     far = wc.distance(cyl, pose(), wc.Shape.box([0.2, 0.2, 0.2]), pose(None, [1, 0, 0]), options)
     assert far.distance == pytest.approx(0.8, abs=1e-6)
     assert "DistanceResult(distance=" in repr(far)
+    assert repr(options) == ("DistanceOptions(gjk=GjkOptions(tolerance=1e-06, overlap_distance="
+                             "1e-10, max_iterations=128), penetration=PenetrationOptions("
+                             "tolerance=1e-09, max_iterations=50))")
 
 
 # ---- the collision model ----
@@ -328,6 +331,7 @@ def test_collision_cost_value_and_gradient(arm):
     assert cost.safety_distance == safety and cost.weight == weight
     assert len(cost.collision_model.shapes) == 6
     assert cost.frames_read() == c.frames_with_shapes()
+    assert repr(cost) == "CollisionCost(safety_distance=0.15, weight=3.0, 11 pairs)"
     data = wbik.Data(arm)
 
     def value(x):
@@ -379,6 +383,7 @@ def test_weighted_cost_sum(arm):
     collision = wbik.CollisionCost(arm, c, 0.15)
     total = wbik.WeightedCostSum(arm)
     assert total.add(limits, 2.0).add(collision, 10.0) is total and len(total) == 2
+    assert repr(total) == "WeightedCostSum(2 terms)" and total.size == 2
     assert set(total.frames_read()) == set(collision.frames_read())
     data = wbik.Data(arm)
     for q in close_configurations(arm, c, 0.15, 5):
