@@ -365,6 +365,19 @@ def test_collision_cost_value_and_gradient(arm):
     assert not ball_cost.set_obstacle_pose("hand", pose())
     assert ball_only == 1
 
+    # The cost alone as the solver's cost: with no task the step is the null-space descent, which
+    # must lower H.
+    alone = wbik.CollisionCost(arm, c, safety, weight)  # c's ball has moved away: self-collision
+    solver = wbik.Solver(arm, wbik.TaskSet(), alone)
+    x = close_configurations(arm, c, safety, 2)[1]
+    wbik.forward_kinematics(arm, data, x)
+    values = [alone.value(arm, data, x)]
+    for _ in range(50):
+        assert solver.step(data, x, 0.01)
+        wbik.forward_kinematics(arm, data, x)
+        values.append(alone.value(arm, data, x))
+    assert np.all(np.diff(values) < 0.0) and values[-1] < values[0] - 0.1
+
     for bad in ((0.0, 1.0), (math.inf, 1.0), (0.1, -1.0)):
         with pytest.raises(ValueError):
             wbik.CollisionCost(arm, c, *bad)
@@ -522,3 +535,54 @@ def test_the_collision_case_of_the_binding_benchmark():
     assert cost.value(solver.model, data, q) > 0.0  # a pair is inside the safety distance
     python_step, cpp_step = bench.collision_overhead(200, 1)
     assert python_step > 0.0 and cpp_step > 0.0
+
+
+def rpy_matrix(roll, pitch, yaw):
+    def rot(axis, angle):
+        return wbik.axis_rotation(np.eye(3)[axis], angle)
+    return rot(2, yaw) @ rot(1, pitch) @ rot(0, roll)
+
+
+@pytest.mark.parametrize("name", ["unitree_h1.urdf", "panda.urdf"])
+def test_collision_geometry_of_real_robots_against_their_urdf(name):
+    """Every <collision> of the file, read here with ElementTree, is a shape on its link with
+    the file's sizes and origin, or (a mesh) an entry of skipped_geometry."""
+    import xml.etree.ElementTree as ET
+    path = SHARED_URDF_DIR / name
+    if not path.exists():
+        pytest.skip(f"{path} is absent")
+    model = wbik.load_urdf(path)
+    c = wc.load_urdf_collision_file(model, str(path))
+    expected_shapes, expected_skipped = [], []
+    for link in ET.parse(path).getroot().iter("link"):
+        for element in link.findall("collision"):
+            geometry = list(element.find("geometry"))[0]
+            if geometry.tag == "mesh":
+                expected_skipped.append(link.get("name"))
+                continue
+            origin = element.find("origin")
+            xyz = [float(v) for v in (origin.get("xyz", "0 0 0") if origin is not None
+                                      else "0 0 0").split()]
+            rpy = [float(v) for v in (origin.get("rpy", "0 0 0") if origin is not None
+                                      else "0 0 0").split()]
+            expected_shapes.append((link.get("name"), geometry, pose(rpy_matrix(*rpy), xyz)))
+    assert [s.link for s in c.skipped_geometry] == expected_skipped
+    assert len(c.shapes) == len(expected_shapes)
+    for g, (link, geometry, placement) in zip(c.shapes, expected_shapes):
+        assert c.frame_names()[g.frame] == link
+        np.testing.assert_allclose(g.placement, placement, atol=1e-12)
+        if geometry.tag == "sphere":
+            assert g.shape.type == wc.ShapeType.SPHERE
+            assert g.shape.radius == pytest.approx(float(geometry.get("radius")))
+        elif geometry.tag == "cylinder":
+            assert g.shape.type == wc.ShapeType.CYLINDER
+            assert g.shape.radius == pytest.approx(float(geometry.get("radius")))
+            assert 2 * g.shape.half_length == pytest.approx(float(geometry.get("length")))
+        else:
+            assert geometry.tag == "box" and g.shape.type == wc.ShapeType.BOX
+            np.testing.assert_allclose(2 * g.shape.half_extents,
+                                       [float(v) for v in geometry.get("size").split()])
+    links_with_shapes = {c.frame_names()[g.frame] for g in c.shapes}
+    assert set(c.links_without_shapes()).isdisjoint(links_with_shapes)
+    for link in set(expected_skipped) - links_with_shapes:
+        assert link in c.links_without_shapes() and link in c.summary()
