@@ -316,14 +316,22 @@ void bindCollision(py::module_& m) {
         py::arg("srdf_xml"));
 
   // ---- pair searches at a configuration ----
+  // They keep the GIL: a CollisionModel can grow from Python (add_shape), which another thread
+  // must not do while a search walks its arrays. For the same reason visit() is called after the
+  // search, so that it may change the model it visits.
   c.def(
       "for_each_pair_closer_than",
       [](const CollisionModel& collision, const Data& data, double cutoff,
          const py::function& visit, bool broad_phase, const DistanceOptions& options) {
         checkFrames(collision, data);
-        return collision::forEachPairCloserThan(
+        std::vector<std::pair<int, DistanceResult>> found;
+        const int checked = collision::forEachPairCloserThan(
             collision, data.frame_pose, cutoff,
-            [&](int pair, const DistanceResult& r) { visit(pair, r); }, broad_phase, options);
+            [&](int pair, const DistanceResult& r) { found.emplace_back(pair, r); }, broad_phase,
+            options);
+        for (const auto& [pair, result] : found)
+          visit(pair, result);
+        return checked;
       },
       py::arg("collision"), py::arg("data"), py::arg("cutoff"), py::arg("visit"),
       py::arg("broad_phase") = true, py::arg("options") = DistanceOptions{},
@@ -335,13 +343,10 @@ void bindCollision(py::module_& m) {
          const DistanceOptions& options) {
         checkFrames(collision, data);
         std::vector<std::pair<int, DistanceResult>> found;
-        {
-          py::gil_scoped_release release;
-          collision::forEachPairCloserThan(
-              collision, data.frame_pose, cutoff,
-              [&](int pair, const DistanceResult& r) { found.emplace_back(pair, r); }, broad_phase,
-              options);
-        }
+        collision::forEachPairCloserThan(
+            collision, data.frame_pose, cutoff,
+            [&](int pair, const DistanceResult& r) { found.emplace_back(pair, r); }, broad_phase,
+            options);
         return found;
       },
       py::arg("collision"), py::arg("data"), py::arg("cutoff"), py::arg("broad_phase") = true,
@@ -361,12 +366,11 @@ void bindCollision(py::module_& m) {
       [](const CollisionModel& collision, const Data& data, bool broad_phase,
          const DistanceOptions& options) {
         checkFrames(collision, data);
-        py::gil_scoped_release release;
         return collision::closestPair(collision, data.frame_pose, broad_phase, options);
       },
       py::arg("collision"), py::arg("data"), py::arg("broad_phase") = true,
       py::arg("options") = DistanceOptions{},
-      "The pair with the least signed distance at data's frame poses. Releases the GIL.");
+      "The pair with the least signed distance at data's frame poses.");
 
   // ---- costs ----
   py::class_<CollisionCost, Cost>(m, "CollisionCost")

@@ -222,6 +222,14 @@ def test_collision_model_pairs_and_searches(arm):
                                                broad_phase=False)
         assert checked == len(c.pairs) and sorted(visited) == sorted(
             (p, r.distance) for p, r in found)
+    # visit() may change the model it visits: it is called once the search is over.
+    grown = wc.CollisionModel(arm)
+    grown.add_shape("hand", "hand", wc.Shape.sphere(0.05))
+    grown.add_obstacle("ball", wc.Shape.sphere(0.1), pose())
+    added = []
+    wc.for_each_pair_closer_than(grown, data, math.inf, lambda p, r: added.append(
+        [grown.add_obstacle(f"more{k}", wc.Shape.sphere(0.1), pose()) for k in range(50)]))
+    assert len(added) == 1 and len(grown.shapes) == 52 and len(grown.pairs) == 51
     T = c.shape_pose("fore", data)
     np.testing.assert_allclose(T, data.frame_pose[arm.frame_index("fore")] @ pose(None, [0, 0, 0.15]))
 
