@@ -93,22 +93,6 @@ Eigen::VectorXd checkedGradient(const Cost& cost, const Model& model, const Data
   return g;
 }
 
-/// WeightedCostSum keeps its terms private; the binding remembers them to refuse cycles (a sum
-/// that contains itself would recurse without end in value()).
-struct PyWeightedCostSum : WeightedCostSum {
-  using WeightedCostSum::WeightedCostSum;
-  std::vector<const Cost*> terms;
-
-  bool contains(const Cost* cost) const {
-    for (const Cost* term : terms) {
-      if (term == cost) return true;
-      const auto* sum = dynamic_cast<const PyWeightedCostSum*>(term);
-      if (sum && sum->contains(cost)) return true;
-    }
-    return false;
-  }
-};
-
 std::string resultRepr(const DistanceResult& r) {
   return "DistanceResult(distance=" + doubleRepr(r.distance) + ", normal=" + vectorRepr(r.normal) +
          ", point_a=" + vectorRepr(r.point_a) + ", point_b=" + vectorRepr(r.point_b) +
@@ -409,6 +393,10 @@ void bindCollision(py::module_& m) {
             const auto* as_sum = dynamic_cast<const PyWeightedCostSum*>(&cost);
             if (&cost == &sum || (as_sum && as_sum->contains(&sum)))
               throw py::value_error("WeightedCostSum.add: a sum cannot contain itself");
+            if (sum.in_solver)
+              throw py::value_error(
+                  "WeightedCostSum.add: the sum is already a solver's cost, whose kinematic "
+                  "subset holds only the frames its terms read then; add the terms first");
             sum.add(cost, weight);
             sum.terms.push_back(&cost);
             return sum;

@@ -192,7 +192,9 @@ void bindSolver(py::module_& m) {
                                      std::to_string(limits->weights().size()) +
                                      " coordinates, the solver's has " +
                                      std::to_string(model.nv()));
-             return std::make_unique<PySolver>(model, tasks, cost, options);
+             auto solver = std::make_unique<PySolver>(model, tasks, cost, options);
+             PyWeightedCostSum::markInSolver(cost);
+             return solver;
            }),
            py::arg("model"), py::arg("tasks"), py::arg("cost") = nullptr,
            py::arg("options") = SolverOptions{}, py::keep_alive<1, 2>(), py::keep_alive<1, 3>(),

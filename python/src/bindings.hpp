@@ -150,6 +150,32 @@ class SharedInterval final : public Interval {
   const Task* task_ = nullptr;
 };
 
+/// WeightedCostSum keeps its terms private; the binding remembers them, to refuse cycles (a sum
+/// that contains itself would recurse without end in value()) and terms added once a solver has
+/// sized its kinematic subset from the sum's frames (their poses would not be updated).
+struct PyWeightedCostSum : WeightedCostSum {
+  using WeightedCostSum::WeightedCostSum;
+  std::vector<const Cost*> terms;
+  mutable bool in_solver = false;  // set once, when a solver takes the sum as its cost
+
+  bool contains(const Cost* cost) const {
+    for (const Cost* term : terms) {
+      if (term == cost) return true;
+      const auto* sum = dynamic_cast<const PyWeightedCostSum*>(term);
+      if (sum && sum->contains(cost)) return true;
+    }
+    return false;
+  }
+  /// Marks this sum and the sums among its terms as a solver's cost.
+  static void markInSolver(const Cost* cost) {
+    const auto* sum = dynamic_cast<const PyWeightedCostSum*>(cost);
+    if (!sum) return;
+    sum->in_solver = true;
+    for (const Cost* term : sum->terms)
+      markInSolver(term);
+  }
+};
+
 /// ValueError unless every frame `task` reads and every column it writes exist in `model`: a task
 /// made for a bigger model would read past the end of Data's arrays. (A task that reads any frame,
 /// such as the centre of mass, cannot be checked this way.)

@@ -436,6 +436,14 @@ def test_weighted_cost_sum(arm):
     tasks = wbik.TaskSet()
     tasks.add_position_task(arm, "slider").set_reference([0.1, 0.1, 0.6])
     solver = wbik.Solver(arm, tasks, total)
+    # Its kinematic subset was sized from the terms' frames: no terms may come later.
+    with pytest.raises(ValueError, match="already a solver's cost"):
+        total.add(wbik.JointLimitCost(arm))
+    outer.add(wbik.JointLimitCost(arm))  # not a solver's cost itself
+    inner = wbik.WeightedCostSum(arm)
+    wbik.Solver(arm, tasks, wbik.WeightedCostSum(arm).add(inner))
+    with pytest.raises(ValueError, match="already a solver's cost"):
+        inner.add(wbik.JointLimitCost(arm))
     del total, outer
     gc.collect()
     x = q.copy()
