@@ -86,9 +86,16 @@ struct PyTrajectory {
   }
 };
 
+/// A cost of another model would read frames or coordinates past the end of Data's arrays.
+void checkCostModel(const Cost& cost, const Model& model) {
+  if (cost.modelId() != 0 && cost.modelId() != model.id())
+    throw py::value_error("the cost was made for another model than the one given");
+}
+
 // The Cost interface, also bound again on subclasses whose own overloads would hide it.
 double costValue(const Cost& cost, const Model& model, const Data& data,
                  const Eigen::Ref<const Eigen::VectorXd>& q) {
+  checkCostModel(cost, model);
   checkData(model, data);
   if (q.size() != model.nv()) throw py::value_error("q must have nv entries");
   return cost.value(model, data, q);
@@ -96,6 +103,7 @@ double costValue(const Cost& cost, const Model& model, const Data& data,
 
 Eigen::VectorXd costGradient(const Cost& cost, const Model& model, const Data& data,
                              const Eigen::Ref<const Eigen::VectorXd>& q) {
+  checkCostModel(cost, model);
   checkData(model, data);
   if (q.size() != model.nv()) throw py::value_error("q must have nv entries");
   Eigen::VectorXd g(model.nv());

@@ -394,6 +394,10 @@ def test_collision_cost_value_and_gradient(arm):
         wbik.CollisionCost(asimo, c, 0.1)
     with pytest.raises(ValueError, match="another model"):
         cost.value(asimo, wbik.Data(asimo), np.zeros(asimo.nq))
+    with pytest.raises(ValueError, match="another model"):  # through the base class too
+        wbik.Cost.gradient(cost, asimo, wbik.Data(asimo), np.zeros(asimo.nq))
+    with pytest.raises(ValueError, match="another model"):
+        wbik.JointLimitCost(arm).value(asimo, wbik.Data(asimo), np.zeros(asimo.nq))
     with pytest.raises(ValueError, match="entries"):
         cost.gradient(arm, data, np.zeros(2))
 
