@@ -190,14 +190,21 @@ def main(argv=None):
     p.add_argument("--only", choices=["python", "cpp"],
                    help="run one loop of --steps steps and print nothing: for instruction counts "
                    "under valgrind --tool=callgrind (docs/python.md)")
+    p.add_argument("--case", choices=["pouring", "collision"], default="pouring",
+                   help="the set-up --only runs")
     a = p.parse_args(argv)
     model = pouring.make_model(pouring.default_model())
     if a.only:
-        s = pouring_set_up(model)
-        if a.only == "python":
-            python_loop(s.solver, s.data, s.q, s.settings.dt, a.steps)
+        if a.case == "pouring":
+            s = pouring_set_up(model)
+            solver, data, q, dt = s.solver, s.data, s.q, s.settings.dt
         else:
-            wbik._time_steps(s.solver, s.data, s.q, s.settings.dt, a.steps)
+            solver, data, q, _ = collision_set_up()
+            dt = 0.01
+        if a.only == "python":
+            python_loop(solver, data, q, dt, a.steps)
+        else:
+            wbik._time_steps(solver, data, q, dt, a.steps)
         return 0
     python_step, cpp_step = overhead(model, a.steps, a.repeats)
     print("pouring step, C++ loop:     %.3f us" % (1e6 * cpp_step))
