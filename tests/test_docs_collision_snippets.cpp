@@ -11,17 +11,11 @@
 #include <sstream>
 #include <string>
 
+#include "support/doc_snippets.hpp"
 #include "wbik/tasks/position_task.hpp"
 #include "wbik/wbik.hpp"
 
 namespace {
-
-std::string readFile(const std::string& path) {
-  std::ifstream file(path);
-  std::stringstream s;
-  s << file.rdbuf();
-  return s.str();
-}
 
 TEST(DocsCollisionSnippets, Collision) {
   const std::string urdf_path = std::string(WBIK_MODELS_DIR) + "/asimo21.urdf";
@@ -59,55 +53,11 @@ TEST(DocsCollisionSnippets, Collision) {
   std::remove(srdf_path.c_str());
 }
 
-// The snippet's body, unindented by two spaces.
-std::map<std::string, std::string> sourceSnippets() {
-  std::map<std::string, std::string> snippets;
-  std::istringstream in(
-      readFile(std::string(WBIK_SOURCE_DIR) + "/tests/test_docs_collision_snippets.cpp"));
-  std::string line, name, body;
-  const std::string begin = "// BEGIN SNIPPET ", end = "// END SNIPPET ";
-  while (std::getline(in, line)) {
-    const std::size_t first = line.find_first_not_of(' ');
-    const std::string text = first == std::string::npos ? "" : line.substr(first);
-    if (text.rfind(begin, 0) == 0 && text.find('"') == std::string::npos) {
-      name = text.substr(begin.size());
-      body.clear();
-    } else if (text.rfind(end, 0) == 0 && text.find('"') == std::string::npos) {
-      snippets[name] = body;
-      name.clear();
-    } else if (!name.empty()) {
-      body += (line.size() >= 2 ? line.substr(2) : std::string()) + "\n";
-    }
-  }
-  return snippets;
-}
-
-std::map<std::string, std::string> documentSnippets() {
-  std::map<std::string, std::string> snippets;
-  std::istringstream in(readFile(std::string(WBIK_SOURCE_DIR) + "/docs/collision.md"));
-  std::string line, name, body;
-  bool inside = false;
-  const std::string marker = "<!-- snippet: ";
-  while (std::getline(in, line)) {
-    if (line.rfind(marker, 0) == 0) {
-      name = line.substr(marker.size(), line.find(" -->") - marker.size());
-    } else if (!name.empty() && !inside && line == "```cpp") {
-      inside = true;
-      body.clear();
-    } else if (inside && line == "```") {
-      snippets[name] = body;
-      inside = false;
-      name.clear();
-    } else if (inside) {
-      body += line + "\n";
-    }
-  }
-  return snippets;
-}
-
 TEST(DocsCollisionSnippets, DocumentShowsExactlyTheCompiledCode) {
-  const auto source = sourceSnippets();
-  const auto document = documentSnippets();
+  const auto source = wbik_test::sourceSnippets(std::string(WBIK_SOURCE_DIR) +
+                                                "/tests/test_docs_collision_snippets.cpp");
+  const auto document =
+      wbik_test::documentSnippets(std::string(WBIK_SOURCE_DIR) + "/docs/collision.md");
   ASSERT_EQ(source.size(), 1u);
   for (const auto& [name, code] : source) {
     const auto it = document.find(name);

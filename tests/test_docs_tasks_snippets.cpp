@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "support/doc_snippets.hpp"
 #include "support/test_support.hpp"
 #include "wbik/tasks/center_of_mass_task.hpp"
 #include "wbik/tasks/joint_task.hpp"
@@ -226,63 +227,11 @@ TEST(DocsTasksSnippets, LookAt) {
 
 // ---- the document and this file must show the same code ----
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// The snippets of this file, indentation of the test bodies removed.
-std::map<std::string, std::string> sourceSnippets() {
-  std::map<std::string, std::string> snippets;
-  std::istringstream in(
-      readFile(std::string(WBIK_SOURCE_DIR) + "/tests/test_docs_tasks_snippets.cpp"));
-  std::string line, name, body;
-  const std::string begin = "// BEGIN SNIPPET ", end = "// END SNIPPET ";
-  while (std::getline(in, line)) {
-    const std::size_t first = line.find_first_not_of(' ');
-    const std::string text = first == std::string::npos ? "" : line.substr(first);
-    if (text.rfind(begin, 0) == 0) {
-      name = text.substr(begin.size());
-      body.clear();
-    } else if (text.rfind(end, 0) == 0) {
-      snippets[name] = body;
-      name.clear();
-    } else if (!name.empty()) {
-      body += (line.size() >= 2 ? line.substr(2) : std::string()) + "\n";
-    }
-  }
-  return snippets;
-}
-
-// The ```cpp blocks that follow "<!-- snippet: name -->" in docs/tasks.md.
-std::map<std::string, std::string> documentSnippets() {
-  std::map<std::string, std::string> snippets;
-  std::istringstream in(readFile(std::string(WBIK_SOURCE_DIR) + "/docs/tasks.md"));
-  std::string line, name, body;
-  bool inside = false;
-  const std::string marker = "<!-- snippet: ";
-  while (std::getline(in, line)) {
-    if (line.rfind(marker, 0) == 0) {
-      name = line.substr(marker.size(), line.find(" -->") - marker.size());
-    } else if (!name.empty() && !inside && line == "```cpp") {
-      inside = true;
-      body.clear();
-    } else if (inside && line == "```") {
-      snippets[name] = body;
-      inside = false;
-      name.clear();
-    } else if (inside) {
-      body += line + "\n";
-    }
-  }
-  return snippets;
-}
-
 TEST(DocsTasksSnippets, DocumentShowsExactlyTheCompiledCode) {
-  const auto source = sourceSnippets();
-  const auto document = documentSnippets();
+  const auto source = wbik_test::sourceSnippets(std::string(WBIK_SOURCE_DIR) +
+                                                "/tests/test_docs_tasks_snippets.cpp");
+  const auto document =
+      wbik_test::documentSnippets(std::string(WBIK_SOURCE_DIR) + "/docs/tasks.md");
   ASSERT_EQ(source.size(), 8u);
   for (const auto& [name, code] : source) {
     const auto it = document.find(name);
