@@ -107,8 +107,6 @@ class KdlPouringStep {
     alpha_ = options.null_space_step;
     singular_threshold_ = options.singular_threshold;
     max_damping_ = options.max_damping;
-    if (!options.clamp_velocity || !options.clamp_position)
-      fail("the hand-written pouring step expects velocity and position clamping");
     max_softness_ = scenario.inclination().options().max_softness;
     relative_reference_ = scenario.relativePosition().reference();
     phi_reference_ = kPhiReference;
@@ -258,13 +256,15 @@ class KdlPouringStep {
     if (clamp_velocity_ && scale < 1.0) qdot_ *= scale;
     for (Eigen::Index k = 0; k < qdot_.size(); ++k) {
       double qk = q_now[k] + dt * qdot_[k];
-      if (bounded_[k] != 0.0 && held_[k] == 0.0) qk = std::clamp(qk, lower_[k], upper_[k]);
+      if (clamp_position_ && bounded_[k] != 0.0 && held_[k] == 0.0)
+        qk = std::clamp(qk, lower_[k], upper_[k]);
       q(static_cast<unsigned>(k)) = qk;
     }
   }
 
   const Eigen::VectorXd& jointVelocity() const { return qdot_; }
   void setVelocityClamping(bool on) { clamp_velocity_ = on; }
+  void setPositionClamping(bool on) { clamp_position_ = on; }
 
  private:
   // 1 outside the band of width `band` at an interval's boundary, falling linearly to 0 at it.
@@ -309,7 +309,7 @@ class KdlPouringStep {
 
   double gain_ = 1.0, alpha_ = 0.0, singular_threshold_ = 0.0, max_damping_ = 0.0;
   double max_softness_ = 0.0;
-  bool clamp_velocity_ = true;
+  bool clamp_velocity_ = true, clamp_position_ = true;
   Eigen::Vector3d relative_reference_, glass_reference_, box_half_sizes_;
   double phi_reference_ = 0.0;
   double box_step_ = 0.0, cone_angle_ = 0.0, cone_step_ = 0.0;
@@ -418,17 +418,21 @@ enum class CheckRun {
 void checkAgainstHandWritten(WbikPouring& w, KdlPouring& k, CheckRun run) {
   const double dt = w.settings.dt;
   const wbik::SolverOptions options = w.scenario.solver().options();
-  const bool clamp_velocity = run != CheckRun::PoolWithoutSpeedLimits;
+  // wbik keeps the limits inside the solve (docs/limits.md), which the hand-written step does
+  // not reproduce: where a limit is reached, the two differ by design. The pool with the limits
+  // is compared only where none is reached; the other runs compare eq. 2 without limits.
+  const bool limits = run == CheckRun::Pool;
   wbik::SolverOptions changed = options;
-  changed.clamp_velocity = clamp_velocity;
+  changed.clamp_velocity = changed.clamp_position = limits;
   w.scenario.solver().setOptions(changed);
-  k.hand_written.setVelocityClamping(clamp_velocity);
+  k.hand_written.setVelocityClamping(limits);
+  k.hand_written.setPositionClamping(limits);
   const int steps = run == CheckRun::ClosedLoop ? 2000 : static_cast<int>(w.pool.size());
   Eigen::VectorXd q_wbik = w.pool[0];
   KDL::JntArray q_kdl = k.pool[0];
   double qdot_difference = 0.0, q_difference = 0.0, largest_qdot = 0.0;
   double box_use = 0.0, cone_use = 0.0;
-  int damped = 0, clamped = 0;
+  int damped = 0, clamped = 0, saturated = 0;
   for (int i = 0; i < steps; ++i) {
     if (run != CheckRun::ClosedLoop) {
       q_wbik = w.pool[static_cast<std::size_t>(i)];
@@ -438,7 +442,13 @@ void checkAgainstHandWritten(WbikPouring& w, KdlPouring& k, CheckRun run) {
     if (!status.ok()) fail(std::string("the pouring step fails: ") + wbik::toString(status.code));
     damped += status.damped;
     clamped += status.velocity_clamped;
+    saturated += status.saturation.count;
     k.step(q_kdl, dt);
+    if (status.saturation.active()) {
+      q_wbik = w.q;
+      q_kdl = k.q;
+      continue;
+    }
     const Eigen::VectorXd qdot = k.robot.toWbikOrder(k.hand_written.jointVelocity());
     const Eigen::VectorXd q = k.robot.toWbikOrder(k.q.data);
     qdot_difference = std::max(qdot_difference,
@@ -457,11 +467,14 @@ void checkAgainstHandWritten(WbikPouring& w, KdlPouring& k, CheckRun run) {
   }
   w.scenario.solver().setOptions(options);
   k.hand_written.setVelocityClamping(options.clamp_velocity);
-  const char* names[] = {"pool", "pool without speed limits", "closed loop"};
+  k.hand_written.setPositionClamping(options.clamp_position);
+  const char* names[] = {"pool", "pool without limits", "closed loop without limits"};
   std::fprintf(stderr,
-               "wbik_bench: pouring steps, %s: %d steps, %d damped, %d scaled to the speed "
-               "limits, largest |qdot| %.2f; largest use of the box %.0f %%, of the cone %.0f %%\n",
-               names[static_cast<int>(run)], steps, damped, clamped, largest_qdot, 100.0 * box_use,
+               "wbik_bench: pouring steps, %s: %d steps, %d damped, %d at a speed limit, "
+               "%.2f saturated coordinates per step, largest |qdot| %.2f; largest use of the box "
+               "%.0f %%, of the cone %.0f %%\n",
+               names[static_cast<int>(run)], steps, damped, clamped,
+               static_cast<double>(saturated) / steps, largest_qdot, 100.0 * box_use,
                100.0 * cone_use);
   reportCheck("pouring step qdot, wbik vs KDL + Eigen by hand", qdot_difference, kTolerance);
   reportCheck("pouring step q + dt qdot, wbik vs KDL + Eigen by hand", q_difference, kTolerance);

@@ -92,4 +92,34 @@ TEST(SolverAllocation, PerStepSettersDoNotAllocate) {
   EXPECT_EQ(scope.count(), 0);
 }
 
+// Far targets, tight acceleration limits and a start on a limit: steps that saturate
+// coordinates and scale the task, still without an allocation.
+TEST(SolverAllocation, StepsWithSaturationDoNotAllocate) {
+  const wbik::Model model = wbik_test::makeArm(12);
+  wbik::TaskSet tasks;
+  auto& a = tasks.add<wbik::PositionTask>(model, "tip");
+  auto& b = tasks.add<wbik::PositionTask>(model, "link5");
+  const wbik::JointLimitCost cost(model);
+  wbik::SolverOptions options;
+  options.acceleration_limits = Eigen::VectorXd::Constant(model.nv(), 50.0);
+  options.position_margin = 0.01;
+  wbik::Solver solver(model, tasks, &cost, options);
+  wbik::Data data(model);
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(model.nv(), 0.1);
+  q[2] = model.upperLimits()[2] - 0.01;
+  int saturated = 0, scaled = 0;
+  wbik_test::AllocationScope scope;
+  for (int k = 0; k < 500; ++k) {
+    a.setReference(Eigen::Vector3d(k % 100 < 50 ? 3.0 : -3.0, 0.5, 0.2));
+    b.setReference(Eigen::Vector3d(0.0, k % 60 < 30 ? 2.0 : -2.0, 0.0));
+    const wbik::SolverStatus status = solver.step(data, q, 1e-3);
+    ASSERT_TRUE(status.ok());
+    saturated += status.saturation.active();
+    scaled += status.saturation.task_scale < 1.0;
+  }
+  EXPECT_EQ(scope.count(), 0);
+  EXPECT_GT(saturated, 250);
+  EXPECT_GT(scaled, 100);
+}
+
 }  // namespace

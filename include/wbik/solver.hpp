@@ -1,11 +1,12 @@
 #pragma once
 // Velocity-level redundancy resolution after Liegeois (eq. 2-3):
 //   qdot = J# xdot - alpha N W^-1 (dH/dq)^T,  J# = W^-1 J^T (J W^-1 J^T)^-1,  N = E - J# J,
-// with held-out coordinates treated as an external disturbance, damping near singularities and
-// the displacement intervals of Section IV. Sizes are fixed at construction; step() and solve()
-// do not allocate, throw or print. A step is a transaction: it returns Ok with a finite q, or a
-// failure code with q, the intervals, the task commands and held axes and the solver's warm
-// start as they were (docs/reliability.md).
+// with held-out coordinates treated as an external disturbance, damping near singularities, the
+// displacement intervals of Section IV and the joint limits inside the solve (solver/*.hpp,
+// docs/limits.md). Sizes are fixed at construction; step() and solve() do not allocate, throw or
+// print. A step is a transaction: it returns Ok with a finite q, or a failure code with q, the
+// intervals, the task commands and held axes and the solver's warm start as they were
+// (docs/reliability.md).
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -25,6 +26,9 @@
 #include "wbik/errors.hpp"
 #include "wbik/kinematics.hpp"
 #include "wbik/model.hpp"
+#include "wbik/solver/joint_velocity_bounds.hpp"
+#include "wbik/solver/saturated_solve.hpp"
+#include "wbik/solver/saturation_report.hpp"
 #include "wbik/task_set.hpp"
 
 namespace wbik {
@@ -42,8 +46,15 @@ struct SolverOptions {
   /// Inverse coordinate weight W^-1 for unbounded revolute / prismatic coordinates.
   double unbounded_revolute_range = 2.0 * 3.141592653589793;
   double unbounded_prismatic_range = 1.0;
+  /// The joint limits step() keeps inside the velocity solve (docs/limits.md): the URDF
+  /// velocity limits |qdot| <= v_max, and the position limits q + dt qdot in [lower, upper].
   bool clamp_velocity = true;
   bool clamp_position = true;
+  /// Kept from both position limits (rad or m; at most half a coordinate's range).
+  double position_margin = 0.0;
+  /// Optional |qdot - qdot_prev| <= a_max dt per coordinate (nv entries > 0, inf = none for
+  /// one); empty (the default) for none. qdot_prev is the last step's velocity.
+  Eigen::VectorXd acceleration_limits;
 };
 
 enum class StepCode {
@@ -97,8 +108,11 @@ struct SolverStatus {
   double min_singular_value = 0.0;
   double damping = 0.0;
   bool damped = false;
+  /// Some coordinate was held at its velocity (or acceleration) limit, or at its position limit.
   bool velocity_clamped = false;
   bool position_clamped = false;
+  /// The task scale, the saturated coordinates and the limit that holds each (step() only).
+  SaturationReport saturation;
   bool ok() const { return code == StepCode::Ok; }
 };
 
@@ -119,7 +133,10 @@ class Solver {
         cost_(cost),
         options_(options),
         kinematics_(readSubset(model, tasks, cost)),
-        written_(writtenColumns(model, tasks)) {
+        written_(writtenColumns(model, tasks)),
+        bounds_(model, options.clamp_position, options.clamp_velocity, options.position_margin,
+                options.acceleration_limits),
+        saturated_(std::max(tasks.maxDim(), 1), model.nv()) {
     validate(options);
     const int nv = model.nv();
     const int m = std::max(tasks.maxDim(), 1);
@@ -144,7 +161,6 @@ class Solver {
         mimic_joints_.push_back(j);
     }
     active_weight_.setZero(nv);
-    inverse_velocity_limit_ = model.velocityLimits().cwiseInverse();  // 0 for an infinite limit
     clamp_lower_.setZero(nv);
     clamp_upper_.setZero(nv);
     updateActiveColumns();
@@ -154,6 +170,7 @@ class Solver {
     inverse_factor_.setZero(m * m);
     inverse_diagonal_.setZero(m);
     softness_.setZero(m);
+    regularization_.setZero(m);
     task_error_.setZero(m);
     task_velocity_.setZero(m);
     task_gradient_.setZero(m);
@@ -163,6 +180,8 @@ class Solver {
     weighted_task_gradient_.setZero(m);
     gradient_.setZero(nv);
     qdot_.setZero(nv);
+    previous_qdot_.setZero(nv);
+    null_space_velocity_.setZero(nv);
     held_velocity_.setZero(nv);
   }
 
@@ -174,6 +193,8 @@ class Solver {
   /// Between steps; throws std::invalid_argument (and keeps the old options) on bad values.
   void setOptions(const SolverOptions& options) {
     validate(options);
+    bounds_.configure(options.clamp_position, options.clamp_velocity, options.position_margin,
+                      options.acceleration_limits);
     options_ = options;
   }
 
@@ -185,6 +206,7 @@ class Solver {
     for (const std::string& name : dof_names)
       held[static_cast<std::size_t>(model_.dofIndex(name))] = true;
     held_out_ = held;
+    bounds_.setHeldOut(held_out_);
     updateActiveColumns();
   }
   /// Throws std::out_of_range for dof outside [0, nv).
@@ -211,12 +233,13 @@ class Solver {
   const Eigen::VectorXd& inverseWeights() const { return inverse_weight_; }
 
   /// One closed-loop step at 1/dt: forward kinematics at q, task errors, intervals, the joint
-  /// velocity (eq. 2), velocity clamping, integration and position clamping. A transaction:
-  /// when the returned status is not ok, q, the intervals, the task commands and held axes and
-  /// the warm start are as before the call (`data`, the tasks' cached values and the buffers
-  /// below describe the rejected attempt, at the unchanged q). Of the poses in `data`, only
-  /// those the tasks and the cost read are updated (kinematicSubset()); call
-  /// forwardKinematics() for the others.
+  /// velocity (eq. 2) inside the joint limits (saturating coordinates and scaling the task when
+  /// needed; status.saturation says how) and integration. A transaction: when the returned
+  /// status is not ok, q, the intervals, the task commands and held axes, the warm start and
+  /// the previous velocity of the acceleration limits are as before the call (`data`, the
+  /// tasks' cached values and the buffers below describe the rejected attempt, at the unchanged
+  /// q). Of the poses in `data`, only those the tasks and the cost read are updated
+  /// (kinematicSubset()); call forwardKinematics() for the others.
   SolverStatus step(Data& data, Eigen::Ref<Eigen::VectorXd> q, double dt) {
     return step(data, q, dt, Eigen::VectorXd::Map(held_velocity_.data(), 0));
   }
@@ -286,17 +309,32 @@ class Solver {
     for (int c : held_columns_)
       qdot_[c] = held_velocity_[c];
 
-    if (options_.clamp_velocity) status.velocity_clamped = clampVelocity(qdot_);
     // One pass covers q-dot and the cost gradient too: a non-finite entry of either reaches
-    // q + dt q-dot (held-out entries of the gradient are not used).
+    // q + dt q-dot (held-out entries of the gradient are not used). Checked before the limits,
+    // which would otherwise clamp an infinite q-dot into its box.
     if (!detail::allFiniteAfterStep(q.data(), qdot_.data(), dt, nv))
       return reject(status,
                     gradientFinite() ? StepCode::NonFiniteVelocity : StepCode::InvalidGradient);
+    // The joint limits: a check of the box when none is reached (then q-dot is eq. 2's as it
+    // stands), the saturated solve otherwise.
+    bounds_.compute(q.data(), previous_qdot_.data(), dt);
+    if (!bounds_.contains(qdot_.data())) {
+      saturate(m, dt, q.data(), status);
+      if (!detail::allFiniteAfterStep(q.data(), qdot_.data(), dt, nv))
+        return reject(status, StepCode::NonFiniteVelocity);
+    }
     tasks_.commit();
     saved_power_rows_ = 0;
+    previous_qdot_ = qdot_;  // for the acceleration limits, also when they are set later
+    // A safety net only: q-dot is inside the position look-ahead, so this clamp changes nothing
+    // beyond rounding (tests/test_solver_limits.cpp checks q-dot itself). A coordinate that
+    // started outside its range is not pulled in by it: it returns at its velocity limit.
     if (options_.clamp_position) {
-      status.position_clamped = detail::integrateClamped(
-          q.data(), qdot_.data(), dt, clamp_lower_.data(), clamp_upper_.data(), nv);
+      for (int i = 0; i < nv; ++i) {
+        const double next = q[i] + dt * qdot_[i];
+        q[i] = std::min(std::max(next, std::min(clamp_lower_[i], q[i])),
+                        std::max(clamp_upper_[i], q[i]));
+      }
     } else {
       q += dt * qdot_;
     }
@@ -342,6 +380,8 @@ class Solver {
   const Eigen::VectorXd& taskError() const { return task_error_; }
   /// dH/dx of the last step's rows (eq. 9), computed when an interval is attached.
   const Eigen::VectorXd& taskGradient() const { return task_gradient_; }
+  /// The q-dot box of the last step (joint_velocity_bounds.hpp); held-out coordinates unbounded.
+  const JointVelocityBounds& velocityBounds() const { return bounds_; }
 
  private:
   // The columns one kind of solve works on: those that enter J W^-1 J^T and the products of
@@ -352,7 +392,7 @@ class Solver {
     Eigen::VectorXd weight;  // W^-1 of each packed column
   };
 
-  static void validate(const SolverOptions& o) {
+  void validate(const SolverOptions& o) const {
     auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
     if (!positive(o.gain) || o.gain > 1.0)
       throw std::invalid_argument("SolverOptions: gain must be in (0, 1]");
@@ -363,6 +403,13 @@ class Solver {
       throw std::invalid_argument("SolverOptions: damping parameters must be finite and >= 0");
     if (!positive(o.unbounded_revolute_range) || !positive(o.unbounded_prismatic_range))
       throw std::invalid_argument("SolverOptions: unbounded ranges must be finite and > 0");
+    if (!std::isfinite(o.position_margin) || o.position_margin < 0.0)
+      throw std::invalid_argument("SolverOptions: position_margin must be finite and >= 0");
+    if (o.acceleration_limits.size() != 0 &&
+        (o.acceleration_limits.size() != model_.nv() || o.acceleration_limits.hasNaN() ||
+         (o.acceleration_limits.array() <= 0.0).any()))
+      throw std::invalid_argument(
+          "SolverOptions: acceleration_limits must be empty or nv values > 0 (inf = none)");
   }
 
   // Per coordinate: may a task's Jacobian column be non-zero there (Task::columnsWritten)?
@@ -478,8 +525,12 @@ class Solver {
       for (int r = 0; r < m; ++r)
         largest = std::max(largest, A[r * m + r]);
       const double floor = 1e-12 * largest;
-      for (int r = 0; r < m; ++r)
-        A[r * m + r] += softness_[r] * std::max(A[r * m + r], floor);
+      for (int r = 0; r < m; ++r) {
+        regularization_[r] = softness_[r] * std::max(A[r * m + r], floor);
+        A[r * m + r] += regularization_[r];
+      }
+    } else {
+      regularization_.head(m).setZero();
     }
     // Smallest eigenvalue of A (the squared smallest singular value of J W^-1/2): lower bounds
     // from det and trace, then lambda_min >= 1 / trace(A^-1), settle the common, regular case;
@@ -531,20 +582,58 @@ class Solver {
     }
     status.damping = extra;
     status.damped = extra > 0.0;
+    if (extra > 0.0) regularization_.head(m).array() += extra;
     return factorized;
   }
 
-  // Scales the solver's share of qdot uniformly (keeping its direction) into the velocity limits.
-  bool clampVelocity(Eigen::VectorXd& qdot) const {
-    // The largest |own velocity| / limit, without a branch or a division per coordinate.
-    const double ratio = detail::largestScaledDifference(qdot.data(), held_velocity_.data(),
-                                                         inverse_velocity_limit_.data(),
-                                                         static_cast<int>(qdot.size()));
-    if (!(ratio > 1.0)) return false;
-    const double scale = 1.0 / ratio;
-    for (Eigen::Index i = 0; i < qdot.size(); ++i)
-      qdot[i] = held_velocity_[i] + scale * (qdot[i] - held_velocity_[i]);
-    return true;
+  // q-dot of eq. 2 left the box: the saturated solve (solver/saturated_solve.hpp) on the packed
+  // columns, each column no task writes clamped on its own (its motion is the null-space term
+  // alone), and the report of what is held where.
+  void saturate(int m, double dt, const double* q, SolverStatus& status) {
+    // The task velocity of step() again (task_velocity_ now holds A^-1 of it).
+    task_velocity_.head(m) = (options_.gain / dt) * task_error_.head(m);
+    for (int c : held_columns_)
+      if (held_velocity_[c] != 0.0)
+        task_velocity_.head(m) -= held_velocity_[c] * jacobian_.col(c).head(m);
+    const double alpha = options_.null_space_step;
+    for (int c : step_columns_.packed)
+      null_space_velocity_[c] = -alpha * active_weight_[c] * gradient_[c];
+    SaturatedSolveProblem problem;
+    problem.rows = m;
+    problem.jacobian = jacobian_.data();
+    problem.stride = jacobian_.outerStride();
+    problem.columns = step_columns_.packed.data();
+    problem.num_columns = static_cast<int>(step_columns_.packed.size());
+    problem.weights = step_columns_.weight.data();
+    problem.regularization = regularization_.data();
+    problem.task_velocity = task_velocity_.data();
+    problem.null_space_velocity = null_space_velocity_.data();
+    problem.lower = bounds_.lower().data();
+    problem.upper = bounds_.upper().data();
+    const SaturatedSolveResult result = saturated_.solve(problem, qdot_.data());
+
+    SaturationReport& report = status.saturation;
+    report.task_scale = result.task_scale;
+    report.full_null_space = result.full_null_space;
+    auto add = [&](int c, BoundSide side) {
+      const LimitKind kind = bounds_.kindOf(c, side, q, dt);
+      report.add(c, kind, side);
+      (kind == LimitKind::Position ? status.position_clamped : status.velocity_clamped) = true;
+    };
+    for (int c : saturated_.fixedInOrder())
+      add(c, saturated_.state(c) == BoundState::AtUpper ? BoundSide::Upper : BoundSide::Lower);
+    for (int c : step_columns_.gradient_only) {
+      const double lo = bounds_.lower()[c], hi = bounds_.upper()[c];
+      if (qdot_[c] > hi) {
+        qdot_[c] = hi;
+        add(c, BoundSide::Upper);
+        report.full_null_space = false;
+      } else if (qdot_[c] < lo) {
+        qdot_[c] = lo;
+        add(c, BoundSide::Lower);
+        report.full_null_space = false;
+      }
+    }
   }
 
   // A + lambda2 I = L D L^T into factor_ and inverse_diagonal_; false when not positive definite.
@@ -601,15 +690,17 @@ class Solver {
   std::vector<int> held_columns_;
   std::vector<int> mimic_joints_;  // joints whose position is not their coordinate
   Eigen::VectorXd active_weight_, clamp_lower_, clamp_upper_;
-  Eigen::VectorXd inverse_velocity_limit_;
+  JointVelocityBounds bounds_;
+  SaturatedSolve saturated_;
   Eigen::MatrixXd jacobian_;
   // capacity^2 entries each; the first m^2 hold the packed m x m matrices of the current step.
   Eigen::VectorXd system_, factor_, inverse_factor_, inverse_diagonal_;
-  Eigen::VectorXd softness_, task_error_, task_velocity_, task_gradient_, work_m_, power_vector_;
+  Eigen::VectorXd softness_, regularization_, task_error_, task_velocity_, task_gradient_, work_m_,
+      power_vector_;
   Eigen::VectorXd saved_power_vector_;  // power_vector_ before the step, for reject()
   int saved_power_rows_ = 0;            // entries of it to restore; 0: nothing changed
   Eigen::VectorXd weighted_task_gradient_;
-  Eigen::VectorXd gradient_, qdot_, held_velocity_;
+  Eigen::VectorXd gradient_, qdot_, previous_qdot_, null_space_velocity_, held_velocity_;
 };
 
 }  // namespace wbik

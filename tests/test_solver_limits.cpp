@@ -1,0 +1,284 @@
+// The joint limits inside Solver::step (docs/limits.md): no position, velocity or acceleration
+// limit is ever exceeded, the task scale is the largest feasible (brute force on the panda arm),
+// steps inside the limits are eq. 2 as it stands, and a start outside the limits is driven back.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "support/brute_force_scale.hpp"
+#include "support/test_support.hpp"
+#include "wbik/joint_limit_cost.hpp"
+#include "wbik/random_configuration.hpp"
+#include "wbik/solver.hpp"
+#include "wbik/tasks/position_task.hpp"
+#include "wbik/urdf.hpp"
+
+namespace {
+
+constexpr double kTolerance = 1e-12;
+
+// The bodies furthest from the root: the tips a user would reach with.
+std::vector<std::string> tipFrames(const wbik::Model& model, int count) {
+  std::vector<int> depth(static_cast<std::size_t>(model.numFrames()), 0);
+  std::vector<std::pair<int, int>> tips;
+  for (int f = 1; f < model.numFrames(); ++f) {
+    const wbik::Frame& frame = model.frame(f);
+    if (frame.type != wbik::FrameType::Body || frame.parent_joint < 0) continue;
+    int d = 0;
+    for (int j = frame.parent_joint; j >= 0; j = model.parents()[static_cast<std::size_t>(j)])
+      ++d;
+    tips.push_back({-d, f});
+  }
+  std::sort(tips.begin(), tips.end());
+  std::vector<std::string> names;
+  for (const auto& t : tips) {
+    const std::string& name = model.frame(t.second).name;
+    if (static_cast<int>(names.size()) < count) names.push_back(name);
+  }
+  return names;
+}
+
+// q-dot of the last step against every limit, from the q it started at.
+void expectWithinLimits(const wbik::Model& model, const wbik::Solver& solver,
+                        const Eigen::VectorXd& q_before, const Eigen::VectorXd& qdot_before,
+                        double dt, const wbik::SolverOptions& options, const std::string& what) {
+  const Eigen::VectorXd& qdot = solver.jointVelocity();
+  for (int i = 0; i < model.nv(); ++i) {
+    if (solver.heldOut(i)) continue;
+    const std::size_t u = static_cast<std::size_t>(i);
+    ASSERT_TRUE(std::isfinite(qdot[i])) << what;
+    if (model.bounded()[u]) {
+      const double next = q_before[i] + dt * qdot[i];
+      ASSERT_GE(next, model.lowerLimits()[i] + options.position_margin - kTolerance)
+          << what << ", " << model.dofNames()[u];
+      ASSERT_LE(next, model.upperLimits()[i] - options.position_margin + kTolerance)
+          << what << ", " << model.dofNames()[u];
+    }
+    ASSERT_LE(std::abs(qdot[i]), model.velocityLimits()[i] + kTolerance)
+        << what << ", " << model.dofNames()[u];
+    if (options.acceleration_limits.size()) {
+      ASSERT_LE(std::abs(qdot[i] - qdot_before[i]),
+                options.acceleration_limits[i] * dt + kTolerance)
+          << what << ", " << model.dofNames()[u];
+    }
+  }
+}
+
+TEST(SolverLimits, NoLimitIsExceededOnTheRobotsOfTheSharedCorpus) {
+  if (!wbik_test::haveSharedUrdfs()) GTEST_SKIP() << "../shared/urdf not present";
+  std::mt19937 rng(1414);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int models = 0, saturated_steps = 0, scaled_steps = 0, steps = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(wbik_test::sharedUrdfDir())) {
+    if (entry.path().extension() != ".urdf") continue;
+    wbik::Model model;
+    try {
+      model = wbik::loadUrdfFile(entry.path().string());
+    } catch (const std::exception&) {
+      continue;  // test_urdf covers what loads
+    }
+    if (model.nv() < 3) continue;
+    ++models;
+    const std::string name = entry.path().filename().string();
+    const std::vector<std::string> tips = tipFrames(model, 2);
+    for (int trial = 0; trial < 4; ++trial) {
+      wbik::TaskSet tasks;
+      std::vector<wbik::PositionTask*> reach;
+      for (const std::string& tip : tips)
+        reach.push_back(&tasks.add<wbik::PositionTask>(model, tip));
+      const wbik::JointLimitCost cost(model);
+      wbik::SolverOptions options;
+      options.position_margin = trial == 1 ? 0.01 : 0.0;
+      if (trial >= 2) {  // tight acceleration limits on every coordinate
+        options.acceleration_limits = Eigen::VectorXd::Constant(model.nv(), 5.0 + 20.0 * trial);
+      }
+      wbik::Solver solver(model, tasks, &cost, options);
+      wbik::Data data(model);
+      Eigen::VectorXd q = wbik::randomConfiguration(model, rng, 0.0);
+      // Inside the margin (a start inside it is driven out at the velocity limit, tested below).
+      for (int i = 0; i < model.nv(); ++i)
+        if (model.bounded()[static_cast<std::size_t>(i)])
+          q[i] = std::min(std::max(q[i], model.lowerLimits()[i] + options.position_margin),
+                          model.upperLimits()[i] - options.position_margin);
+      // Some coordinates start exactly on a limit (of the margin, when there is one).
+      for (int i = 0; i < model.nv(); i += 3)
+        if (model.bounded()[static_cast<std::size_t>(i)])
+          q[i] = i % 2 ? model.upperLimits()[i] - options.position_margin
+                       : model.lowerLimits()[i] + options.position_margin;
+      wbik::forwardKinematics(model, data, q);
+      for (wbik::PositionTask* task : reach) {
+        const Eigen::Vector3d p =
+            data.frame_pose[static_cast<std::size_t>(task->frame())].translation();
+        task->setReference(p + 0.5 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng)));
+      }
+      Eigen::VectorXd qdot_before = Eigen::VectorXd::Zero(model.nv());
+      const double dt = trial == 3 ? 0.01 : 0.002;
+      for (int k = 0; k < 150; ++k) {
+        const Eigen::VectorXd q_before = q;
+        const wbik::SolverStatus status = solver.step(data, q, dt);
+        ASSERT_TRUE(status.ok()) << name;
+        expectWithinLimits(model, solver, q_before, qdot_before, dt, options,
+                           name + " trial " + std::to_string(trial) + " step " + std::to_string(k));
+        for (int i = 0; i < model.nv(); ++i)
+          if (model.bounded()[static_cast<std::size_t>(i)]) {
+            ASSERT_GE(q[i], model.lowerLimits()[i]);
+            ASSERT_LE(q[i], model.upperLimits()[i]);
+          }
+        ASSERT_GE(status.saturation.task_scale, 0.0);
+        ASSERT_LE(status.saturation.task_scale, 1.0);
+        saturated_steps += status.saturation.active();
+        scaled_steps += status.saturation.task_scale < 1.0;
+        ++steps;
+        qdot_before = solver.jointVelocity();
+      }
+    }
+  }
+  EXPECT_GE(models, 5);
+  // The limits were reached often, and the task scaled down in some steps.
+  EXPECT_GT(saturated_steps, steps / 10);
+  EXPECT_GT(scaled_steps, 0);
+}
+
+// A step in which no limit is reached is eq. 2 as it stands: the same q-dot as with the limits off.
+TEST(SolverLimits, StepsInsideTheLimitsAreEquationTwoAsItStands) {
+  const wbik::Model& model = wbik_test::asimo();
+  auto make = [&](bool limits) {
+    wbik::SolverOptions options;
+    options.clamp_position = options.clamp_velocity = limits;
+    return options;
+  };
+  wbik::TaskSet tasks_a, tasks_b;
+  auto& a = tasks_a.add<wbik::PositionTask>(model, "r_hand_ref");
+  auto& b = tasks_b.add<wbik::PositionTask>(model, "r_hand_ref");
+  const wbik::JointLimitCost cost(model);
+  wbik::Solver with(model, tasks_a, &cost, make(true)), without(model, tasks_b, &cost, make(false));
+  wbik::Data data_a(model), data_b(model);
+  std::mt19937 rng(7);
+  int inside = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    // Near the cost's zero points, where its null-space term is slow.
+    const Eigen::VectorXd random = wbik::randomConfiguration(model, rng, 0.1);
+    Eigen::VectorXd q = model.zeroPoints() + 0.1 * (random - model.zeroPoints()), q_b = q;
+    wbik::forwardKinematics(model, data_a, q);
+    const Eigen::Vector3d p =
+        data_a.frame_pose[static_cast<std::size_t>(model.frameIndex("r_hand_ref"))].translation();
+    const Eigen::Vector3d target = p + Eigen::Vector3d(0.0005, -0.0003, 0.0004) * (trial % 5);
+    a.setReference(target);
+    b.setReference(target);
+    const wbik::SolverStatus status = with.step(data_a, q, 0.002);
+    ASSERT_TRUE(status.ok() && without.step(data_b, q_b, 0.002).ok());
+    if (status.saturation.active()) continue;
+    ++inside;
+    EXPECT_EQ(status.saturation.task_scale, 1.0);
+    for (int i = 0; i < model.nv(); ++i)
+      ASSERT_EQ(with.jointVelocity()[i], without.jointVelocity()[i]) << trial;
+  }
+  EXPECT_GT(inside, 100);
+}
+
+// The panda arm against brute force: the solver's task scale is the largest feasible one for
+// the box of the step, and when it is 1 the task is met exactly.
+TEST(SolverLimits, TaskScaleIsTheLargestFeasibleOnThePandaArm) {
+  if (!wbik_test::haveSharedUrdfs()) GTEST_SKIP() << "../shared/urdf not present";
+  const wbik::Model model = wbik::loadUrdfFile(wbik_test::sharedUrdfDir() + "/panda.urdf");
+  ASSERT_LE(model.nv(), 9);
+  wbik::TaskSet tasks;
+  auto& tip = tasks.add<wbik::PositionTask>(model, tipFrames(model, 1).front());
+  wbik::SolverOptions options;
+  wbik::Solver solver(model, tasks, nullptr, options);  // no null-space term: the LP alone
+  wbik::Data data(model);
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double dt = 0.002;
+  int compared = 0, scaled = 0, full = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    Eigen::VectorXd q = wbik::randomConfiguration(model, rng, 0.05);
+    wbik::forwardKinematics(model, data, q);
+    const Eigen::Vector3d p = data.frame_pose[static_cast<std::size_t>(tip.frame())].translation();
+    tip.setReference(p + (trial % 3 == 0 ? 0.002 : 0.02) *
+                             Eigen::Vector3d(unit(rng), unit(rng), unit(rng)));
+    const Eigen::VectorXd q_before = q;
+    const wbik::SolverStatus status = solver.step(data, q, dt);
+    ASSERT_TRUE(status.ok());
+    if (status.damped) continue;  // brute force solves the undamped problem
+    const int m = status.task_rows;
+    const Eigen::MatrixXd J = solver.jacobian().topRows(m);
+    const Eigen::VectorXd x = (options.gain / dt) * solver.taskError().head(m);
+    const Eigen::VectorXd& lo = solver.velocityBounds().lower();
+    const Eigen::VectorXd& hi = solver.velocityBounds().upper();
+    const double best = wbik_test::bruteForceScale(J, x, solver.inverseWeights(), lo, hi);
+    const double s = status.saturation.task_scale;
+    EXPECT_NEAR(s, best, 1e-9) << "trial " << trial;
+    if (s == 1.0) {
+      EXPECT_LT((J * solver.jointVelocity() - x).cwiseAbs().maxCoeff(), 1e-9) << trial;
+    }
+    ++compared;
+    scaled += best < 1.0;
+    full += best == 1.0 && status.saturation.active();
+  }
+  EXPECT_GT(compared, 40);
+  EXPECT_GT(scaled, 5);  // both regimes: limited, and saturated with the task met
+  EXPECT_GT(full, 0);
+}
+
+// A start outside the position limits is not an infeasible problem: the coordinate returns at
+// its velocity limit (no jump back into the range), and the status names the position limit.
+TEST(SolverLimits, AStartOutsideTheLimitsIsDrivenBackWithoutAJump) {
+  const wbik::Model& model = wbik_test::asimo();
+  wbik::TaskSet tasks;
+  auto& hand = tasks.add<wbik::PositionTask>(model, "r_hand_ref");
+  const wbik::JointLimitCost cost(model);
+  wbik::Solver solver(model, tasks, &cost);
+  wbik::Data data(model);
+  Eigen::VectorXd q = model.zeroPoints();
+  wbik::forwardKinematics(model, data, q);
+  hand.setReference(
+      data.frame_pose[static_cast<std::size_t>(model.frameIndex("r_hand_ref"))].translation());
+  const int elbow = model.dofIndex("r_elbow");
+  const double upper = model.upperLimits()[elbow], v = model.velocityLimits()[elbow];
+  q[elbow] = upper + 0.05;
+  const double dt = 0.002;
+  int steps = 0;
+  while (q[elbow] > upper && steps < 1000) {
+    const double before = q[elbow];
+    const wbik::SolverStatus status = solver.step(data, q, dt);
+    ASSERT_TRUE(status.ok());
+    ASSERT_NEAR(q[elbow], before - v * dt, 1e-12) << "returns at its velocity limit";
+    ASSERT_GE(status.saturation.count, 1);
+    // Until the last step, only the position limit holds it (the box is the single point -v).
+    const bool pinned = before - v * dt > upper;
+    bool named = false;
+    for (int k = 0; k < status.saturation.listed(); ++k) {
+      const wbik::SaturatedCoordinate& c =
+          status.saturation.coordinates[static_cast<std::size_t>(k)];
+      named |= c.dof == elbow && (!pinned || c.limit == wbik::LimitKind::Position);
+    }
+    ASSERT_TRUE(named) << wbik::toString(status.saturation, model.dofNames());
+    ++steps;
+  }
+  EXPECT_NEAR(steps, std::ceil(0.05 / (v * dt)), 1.0);
+  const wbik::SolverStatus status = solver.step(data, q, dt);
+  EXPECT_LE(q[elbow], upper);
+  EXPECT_TRUE(status.ok());
+}
+
+TEST(SolverLimits, DescribeNamesTheSaturatedCoordinates) {
+  wbik::SaturationReport report;
+  report.task_scale = 0.5;
+  report.full_null_space = false;
+  report.add(1, wbik::LimitKind::Velocity, wbik::BoundSide::Upper);
+  report.add(0, wbik::LimitKind::Position, wbik::BoundSide::Lower);
+  const std::vector<std::string> names = {"head_1", "head_2"};
+  EXPECT_EQ(wbik::toString(report, names),
+            "task scale 0.500, null space cut, 2 saturated: head_2 (velocity, upper), head_1 "
+            "(position, lower)");
+  char tiny[8];
+  EXPECT_GT(wbik::describe(report, &names, tiny, sizeof tiny), 8);
+  EXPECT_EQ(std::string(tiny), "task sc");
+}
+
+}  // namespace
