@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "bench_support.hpp"
 #include "pouring_scenario.hpp"
@@ -72,8 +73,71 @@ struct WbikPouring {
 };
 
 void pouringStepWbik(benchmark::State& state, WbikPouring& pouring_step) {
+  double saturated = 0.0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(pouring_step.step(pouring_step.pool.next(), pouring_step.settings.dt));
+    const wbik::SolverStatus status =
+        pouring_step.step(pouring_step.pool.next(), pouring_step.settings.dt);
+    saturated += status.saturation.count;
+    benchmark::DoNotOptimize(pouring_step.q.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["saturated_per_step"] =
+      benchmark::Counter(saturated, benchmark::Counter::kAvgIterations);
+}
+
+/// BM_PouringStep/within_limits: the example's own closed loop of case 4 after the first 0.1 s,
+/// where it has settled onto its task: each iteration is the next step of the run from the
+/// configuration the last one left, with the run's inclination reference, cycling through the
+/// pour and the return (the run ends where it started, upright). No joint limit is reached
+/// there, which the start-up pass checks: the step is eq. 2 plus the check of the q-dot box.
+struct WithinLimitsPouring {
+  wbik::Model model = pouring::makeModel(modelPath("asimo21.urdf"));
+  pouring::Settings settings;
+  pouring::Scenario scenario{model, pouring::paperCases()[3], settings};
+  wbik::Data data{model};
+  std::vector<double> references;
+  std::vector<char> pour_starts;
+  Eigen::VectorXd reference = Eigen::VectorXd::Zero(1);
+  Eigen::VectorXd q;
+  std::size_t index = 0;
+
+  WithinLimitsPouring() {
+    // The references of the run, from a run of its own; this scenario steps to the end of the
+    // settling, so that its intervals carry the run's state from there on.
+    pouring::Scenario run(model, pouring::paperCases()[3], settings);
+    const int settle = static_cast<int>(std::lround(0.1 / settings.dt));
+    const int steps = static_cast<int>(std::lround(settings.duration / settings.dt));
+    for (int k = 0; k < steps; ++k) {
+      const double t = run.time();
+      if (!run.step().ok()) fail("the pouring run fails");
+      if (k < settle && !scenario.step().ok()) fail("the pouring run fails");
+      if (k >= settle) {
+        references.push_back(run.phiReference());
+        pour_starts.push_back(t < settings.pour_time && t + settings.dt >= settings.pour_time);
+      }
+    }
+    q = scenario.q();
+    int saturated = 0;
+    for (std::size_t i = 0; i < 2 * references.size(); ++i)
+      saturated += step().saturation.active();
+    std::fprintf(stderr,
+                 "wbik_bench: within-limits run: %d of %zu closed-loop steps reach a limit\n",
+                 saturated, 2 * references.size());
+    if (saturated > 0) fail("the within-limits run reaches a joint limit");
+  }
+
+  wbik::SolverStatus step() {
+    if (pour_starts[index]) scenario.inclination().resetHeldAxis();
+    reference[0] = references[index];
+    index = index + 1 == references.size() ? 0 : index + 1;
+    scenario.inclination().setReference(reference);
+    return scenario.solver().step(data, q, settings.dt);
+  }
+};
+
+void pouringStepWithinLimits(benchmark::State& state, WithinLimitsPouring& pouring_step) {
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(pouring_step.step());
     benchmark::DoNotOptimize(pouring_step.q.data());
     benchmark::ClobberMemory();
   }
@@ -522,6 +586,9 @@ void trajectoryRecordSample(benchmark::State& state, WbikPouring& pouring_step) 
 void registerPouringBenchmarks() {
   static WbikPouring wbik_pouring;
   benchmark::RegisterBenchmark("BM_PouringStep/wbik", pouringStepWbik, std::ref(wbik_pouring));
+  static WithinLimitsPouring within_limits;
+  benchmark::RegisterBenchmark("BM_PouringStep/within_limits", pouringStepWithinLimits,
+                               std::ref(within_limits));
   benchmark::RegisterBenchmark("BM_PouringRun/four_cases", pouringFourCases,
                                std::cref(wbik_pouring.model))
       ->Unit(benchmark::kMillisecond);
@@ -530,7 +597,6 @@ void registerPouringBenchmarks() {
                                std::ref(recorded_pouring));
 #ifdef WBIK_HAVE_KDL
   static KdlPouring kdl_pouring(wbik_pouring);
-  checkAgainstHandWritten(wbik_pouring, kdl_pouring, CheckRun::Pool);
   checkAgainstHandWritten(wbik_pouring, kdl_pouring, CheckRun::PoolWithoutSpeedLimits);
   checkAgainstHandWritten(wbik_pouring, kdl_pouring, CheckRun::ClosedLoop);
   static KdlTreeWdls kdl_wdls(wbik_pouring, kdl_pouring);

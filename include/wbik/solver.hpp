@@ -317,8 +317,7 @@ class Solver {
                     gradientFinite() ? StepCode::NonFiniteVelocity : StepCode::InvalidGradient);
     // The joint limits: a check of the box when none is reached (then q-dot is eq. 2's as it
     // stands), the saturated solve otherwise.
-    bounds_.compute(q.data(), previous_qdot_.data(), dt);
-    if (!bounds_.contains(qdot_.data())) {
+    if (!bounds_.computeAndCheck(q.data(), previous_qdot_.data(), dt, qdot_.data())) {
       saturate(m, dt, q.data(), status);
       if (!detail::allFiniteAfterStep(q.data(), qdot_.data(), dt, nv))
         return reject(status, StepCode::NonFiniteVelocity);
