@@ -4,6 +4,7 @@
 // rejected steps must continue bit for bit like one that never saw them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <cstring>
@@ -290,8 +291,10 @@ TEST(HostileStep, SolveReportsANaNGradientWithoutTouchingTheOutput) {
 
 // ---- the invariant over extreme inputs ----
 
-// Ok: q finite and inside the limits of every bounded, solver-driven coordinate. Otherwise: q
-// bit for bit as before, and the task commands and interval displacements too.
+// Ok: q finite, and every bounded, solver-driven coordinate that started inside its limits is
+// still inside them; one that started outside (docs/limits.md) has not moved away from its
+// range, and has moved by at most its velocity limit times dt. Otherwise: q bit for bit as
+// before, and the task commands and interval displacements too.
 void expectTransaction(pouring::Scenario& s, wbik::Data& data, Eigen::VectorXd q_start, double dt,
                        const char* what) {
   SCOPED_TRACE(what);
@@ -303,8 +306,20 @@ void expectTransaction(pouring::Scenario& s, wbik::Data& data, Eigen::VectorXd q
     ASSERT_TRUE(s.q().allFinite());
     for (int i = 0; i < model.nv(); ++i) {
       if (!model.bounded()[static_cast<std::size_t>(i)] || s.solver().heldOut(i)) continue;
-      EXPECT_GE(s.q()[i], model.lowerLimits()[i]) << model.dofNames()[std::size_t(i)];
-      EXPECT_LE(s.q()[i], model.upperLimits()[i]) << model.dofNames()[std::size_t(i)];
+      const double lower = model.lowerLimits()[i], upper = model.upperLimits()[i];
+      const double start = q_start[i], end = s.q()[i];
+      if (start >= lower && start <= upper) {
+        EXPECT_GE(end, lower) << model.dofNames()[std::size_t(i)];
+        EXPECT_LE(end, upper) << model.dofNames()[std::size_t(i)];
+        continue;
+      }
+      auto outside = [&](double x) { return std::max({0.0, lower - x, x - upper}); };
+      EXPECT_LE(outside(end), outside(start)) << model.dofNames()[std::size_t(i)];
+      const double v = model.velocityLimits()[i];
+      if (v > 0.0 && std::isfinite(v)) {
+        EXPECT_LE(std::abs(end - start), v * dt * (1.0 + 1e-12) + 1e-12 * std::abs(start))
+            << model.dofNames()[std::size_t(i)];
+      }
     }
   } else {
     PouringState(s).expectEqual(before);
