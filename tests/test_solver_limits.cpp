@@ -1,9 +1,11 @@
 // The joint limits inside Solver::step (docs/limits.md): no position, velocity or acceleration
-// limit is ever exceeded, the task scale is the largest feasible (brute force on the panda arm),
+// limit is ever exceeded, the task scale is the largest feasible (brute force on the panda arm
+// and on planar chains),
 // steps inside the limits are eq. 2 as it stands, and a start outside the limits is driven back.
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -12,6 +14,8 @@
 #include "support/brute_force_scale.hpp"
 #include "support/test_support.hpp"
 #include "wbik/joint_limit_cost.hpp"
+#include "wbik/kinematics.hpp"
+#include "wbik/model_builder.hpp"
 #include "wbik/random_configuration.hpp"
 #include "wbik/solver.hpp"
 #include "wbik/tasks/position_task.hpp"
@@ -227,6 +231,144 @@ TEST(SolverLimits, TaskScaleIsTheLargestFeasibleOnThePandaArm) {
 
 // A start outside the position limits is not an infeasible problem: the coordinate returns at
 // its velocity limit (no jump back into the range), and the status names the position limit.
+// A planar chain of revolute joints about z: joint i sits at the end of link offset i-1 (the
+// first at the origin), and the frame "tip" at the last offset. Position limits [lower, upper]
+// and velocity limits per joint.
+wbik::Model planarChain(const std::vector<Eigen::Vector2d>& offsets, const Eigen::VectorXd& lower,
+                        const Eigen::VectorXd& upper, const Eigen::VectorXd& velocity) {
+  const int n = static_cast<int>(lower.size());
+  wbik::ModelBuilder b;
+  b.addLink({"base"});
+  for (int i = 0; i < n; ++i) {
+    const std::string link = "link" + std::to_string(i);
+    b.addLink({link, 1.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity() * 0.01});
+    wbik::JointSpec j;
+    j.name = "j" + std::to_string(i);
+    j.parent = i == 0 ? "base" : "link" + std::to_string(i - 1);
+    j.child = link;
+    if (i > 0) j.origin.translation() << offsets[std::size_t(i - 1)], 0.0;
+    j.axis = Eigen::Vector3d::UnitZ();
+    j.lower = lower[i];
+    j.upper = upper[i];
+    j.velocity = velocity[i];
+    b.addJoint(j);
+  }
+  Eigen::Isometry3d tip = Eigen::Isometry3d::Identity();
+  tip.translation() << offsets.back(), 0.0;
+  b.addFrame("tip", "link" + std::to_string(n - 1), tip);
+  return b.build();
+}
+
+const wbik::Axes kPlane({wbik::Axis::X, wbik::Axis::Y});
+
+// The counterexample to greedy saturation in the null space, as a robot: a planar 3R chain
+// whose tip Jacobian at q = 0 is J = [[-0.9, -0.4, 0.4], [0.9, 0.7, 0.3]] (column i is
+// z x (tip - joint i)), W = I, xdot = [0.4, -1.3] (dt = 1, gain 1) and the q-dot box
+// lo = [-0.3, -1.9, -0.7], hi = [1.6, 1.0, 1.4] from the position limits. Greedy saturation
+// fixes j0 first and ends at s ~ 0.83; holding j2 alone at its bound meets the task exactly.
+TEST(SolverLimits, ThePlanarCounterexampleToGreedySaturationMeetsItsTask) {
+  const Eigen::Vector3d lo(-0.3, -1.9, -0.7), hi(1.6, 1.0, 1.4);
+  const wbik::Model model =
+      planarChain({{0.2, 0.5}, {0.4, 0.8}, {0.3, -0.4}}, lo, hi, Eigen::Vector3d::Constant(100.0));
+  wbik::TaskSet tasks;
+  auto& tip = tasks.add<wbik::PositionTask>(model, "tip", Eigen::Vector3d::Zero(), "", kPlane);
+  wbik::SolverOptions options;
+  options.singular_threshold = 0.0;  // the undamped problem
+  wbik::Solver solver(model, tasks, nullptr, options);
+  solver.setInverseWeights(Eigen::Vector3d::Ones());
+  wbik::Data data(model);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(3);
+  tip.setReference(Eigen::Vector2d(0.9 + 0.4, 0.9 - 1.3));  // the tip is at (0.9, 0.9)
+  const wbik::SolverStatus status = solver.step(data, q, 1.0);
+  ASSERT_TRUE(status.ok());
+  Eigen::MatrixXd J(2, 3);
+  J << -0.9, -0.4, 0.4, 0.9, 0.7, 0.3;
+  ASSERT_LT((solver.jacobian().topRows(2) - J).cwiseAbs().maxCoeff(), 1e-12);
+  const Eigen::Vector2d x(0.4, -1.3);
+  EXPECT_EQ(status.saturation.task_scale, 1.0);
+  EXPECT_LT((J * solver.jointVelocity() - x).cwiseAbs().maxCoeff(), 1e-9);
+  ASSERT_EQ(status.saturation.count, 1);
+  EXPECT_EQ(status.saturation.coordinates[0].dof, 2);
+  EXPECT_EQ(status.saturation.coordinates[0].limit, wbik::LimitKind::Position);
+  EXPECT_NEAR(wbik_test::bruteForceScale(J, x, Eigen::Vector3d::Ones(), lo, hi), 1.0, 1e-12);
+  // Eq. 2 alone leaves the box (so the test is about saturation): j0 would exceed its upper one.
+  EXPECT_FALSE(solver.velocityBounds().contains(
+      Eigen::VectorXd(J.transpose() * (J * J.transpose()).ldlt().solve(x)).data()));
+}
+
+// Planar chains of 3 to 7 joints against brute force, one and two point tasks, tight velocity
+// limits and starts on or next to a position limit: the solver's task scale is the largest
+// feasible one, and when s = 1 is feasible the tasks are met to 1e-9.
+TEST(SolverLimits, TaskScaleIsTheLargestFeasibleOnPlanarChains) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), positive(0.0, 1.0);
+  const double dt = 0.01;
+  int compared = 0, scaled = 0, full = 0, two_tasks = 0;
+  for (int n = 3; n <= 7; ++n) {
+    std::vector<Eigen::Vector2d> offsets;
+    Eigen::VectorXd lower(n), upper(n), velocity(n);
+    for (int i = 0; i < n; ++i) {
+      offsets.push_back(Eigen::Vector2d(0.1 + 0.2 * positive(rng), 0.05 * unit(rng)));
+      lower[i] = -0.5 - 2.0 * positive(rng);
+      upper[i] = 0.5 + 2.0 * positive(rng);
+      velocity[i] = 0.3 + 2.0 * positive(rng);
+    }
+    const wbik::Model model = planarChain(offsets, lower, upper, velocity);
+    for (const bool second : {false, true}) {
+      if (second && n < 5) continue;
+      wbik::TaskSet tasks;
+      auto& tip = tasks.add<wbik::PositionTask>(model, "tip", Eigen::Vector3d::Zero(), "", kPlane);
+      wbik::PositionTask* middle = nullptr;
+      if (second)
+        middle = &tasks.add<wbik::PositionTask>(model, "link" + std::to_string(n / 2 - 1),
+                                                Eigen::Vector3d::Zero(), "", kPlane);
+      wbik::Solver solver(model, tasks, nullptr);
+      wbik::Data data(model);
+      for (int trial = 0; trial < 40; ++trial) {
+        Eigen::VectorXd q = wbik::randomConfiguration(model, rng, 0.0);
+        for (int i = 0; i < n; ++i) {  // some coordinates on a limit, or just inside it
+          const double r = positive(rng);
+          if (r < 0.15) q[i] = lower[i];
+          if (r > 0.85) q[i] = upper[i] - 1e-3 * positive(rng);
+        }
+        wbik::forwardKinematics(model, data, q);
+        const double reach = trial % 4 == 0 ? 0.002 : trial % 4 == 1 ? 0.01 : 0.05;
+        auto target = [&](const wbik::PositionTask& task) -> Eigen::Vector2d {
+          return data.frame_pose[std::size_t(task.frame())].translation().head<2>() +
+                 reach * Eigen::Vector2d(unit(rng), unit(rng));
+        };
+        tip.setReference(target(tip));
+        if (middle) middle->setReference(target(*middle));
+        const wbik::SolverStatus status = solver.step(data, q, dt);
+        ASSERT_TRUE(status.ok());
+        if (status.damped) continue;  // brute force solves the undamped problem
+        const int m = status.task_rows;
+        const Eigen::MatrixXd J = solver.jacobian().topRows(m);
+        const Eigen::VectorXd x = (solver.options().gain / dt) * solver.taskError().head(m);
+        const double best = wbik_test::bruteForceScale(J, x, solver.inverseWeights(),
+                                                       solver.velocityBounds().lower(),
+                                                       solver.velocityBounds().upper());
+        const double s = status.saturation.task_scale;
+        EXPECT_NEAR(s, best, 1e-9) << "n " << n << ", trial " << trial;
+        if (best == 1.0) {
+          EXPECT_LT((J * solver.jointVelocity() - x).cwiseAbs().maxCoeff(), 1e-9)
+              << "n " << n << ", trial " << trial;
+        }
+        ++compared;
+        scaled += best < 1.0;
+        full += best == 1.0 && status.saturation.active();
+        two_tasks += second;
+      }
+    }
+  }
+  EXPECT_GT(compared, 250);
+  EXPECT_GT(scaled, 20);  // both regimes: limited, and saturated with the tasks met
+  EXPECT_GT(full, 20);
+  EXPECT_GT(two_tasks, 60);
+  std::printf("%d steps compared, %d scaled, %d saturated with the tasks met, %d with two tasks\n",
+              compared, scaled, full, two_tasks);
+}
+
 TEST(SolverLimits, AStartOutsideTheLimitsIsDrivenBackWithoutAJump) {
   const wbik::Model& model = wbik_test::asimo();
   wbik::TaskSet tasks;
