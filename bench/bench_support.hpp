@@ -94,6 +94,7 @@ inline void reportCheck(const char* what, double max_difference, double toleranc
 // Registration of the cases, one function per source file; each runs its checks first.
 void registerKinematicsBenchmarks();
 void registerPouringBenchmarks();
+void registerSaturatedBenchmarks();
 void registerScalingBenchmarks();
 void registerCollisionBenchmarks();
 

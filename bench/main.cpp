@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   wbik_bench::registerKinematicsBenchmarks();
   wbik_bench::registerPouringBenchmarks();
+  wbik_bench::registerSaturatedBenchmarks();
   wbik_bench::registerScalingBenchmarks();
   wbik_bench::registerCollisionBenchmarks();
   benchmark::RunSpecifiedBenchmarks();
