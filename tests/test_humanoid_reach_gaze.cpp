@@ -27,8 +27,8 @@ TEST(HumanoidReachGaze, HandsReachWhileTheCameraKeepsThemInView) {
   EXPECT_LT(r.final_hand_error, 2e-10);  // measured 1.8e-11 m
   EXPECT_GT(r.start_gaze_angle, 0.3);    // measured 0.317 rad: the camera starts looking elsewhere
   EXPECT_LT(r.max_gaze_angle_late, 6e-7);  // measured 5.6e-8 rad: the hands centred after 0.5 s
-  EXPECT_GT(r.min_limit_margin, 0.1);        // measured 0.167 rad
-  EXPECT_EQ(r.max_held_motion, 0.0);         // legs and grippers held out stay where they were
+  EXPECT_GT(r.min_limit_margin, 0.1);      // measured 0.167 rad
+  EXPECT_EQ(r.max_held_motion, 0.0);       // legs and grippers held out stay where they were
 }
 
 }  // namespace
