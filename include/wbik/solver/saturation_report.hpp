@@ -41,6 +41,10 @@ struct SaturationReport {
   /// Coordinates listed at most; `count` may be larger (then only the first are listed).
   static constexpr int kCapacity = 64;
 
+  // User-provided, so that a `const SolverStatus status;` compiles while the list itself is left
+  // uninitialised (only the first `count` entries are ever read).
+  SaturationReport() {}
+
   /// The factor the task velocity was scaled by (1: the tasks are met as without limits).
   double task_scale = 1.0;
   /// False when the null-space term (joint-limit cost) had to be reduced to fit the limits.
