@@ -174,7 +174,8 @@ void bindSolver(py::module_& m) {
       .value("INVALID_GRADIENT", StepCode::InvalidGradient)
       .value("NON_FINITE_VELOCITY", StepCode::NonFiniteVelocity)
       .value("FOREIGN_DATA", StepCode::ForeignData);
-  m.def("to_string", py::overload_cast<StepCode>(&toString), py::arg("code"),
+  // A cast, not py::overload_cast: toString also has a template overload (SaturationReport).
+  m.def("to_string", static_cast<const char* (*)(StepCode)>(&toString), py::arg("code"),
         "What a StepCode means, in words.");
 
   py::class_<SolverStatus>(m, "SolverStatus")
