@@ -253,7 +253,10 @@ TEST(CollisionCost, KeepsTheArmOutOfAnObstacleThroughTheNullSpace) {
     wbik::TaskSet tasks;
     auto& tip = tasks.add<wbik::PositionTask>(model, "tip");
     wbik::Solver solver(model, tasks, cost);
-    Eigen::VectorXd q = Eigen::VectorXd::Constant(model.nv(), 0.3);
+    // Bent elbows: the sweep stays clear of the stretched arm's singularity, where the tip
+    // would chatter between two configurations at the speed limits with or without the cost.
+    Eigen::VectorXd q(model.nv());
+    q << 0.3, -0.5, 0.3, 1.0, 0.3, -0.5;
     wbik::forwardKinematics(model, data, q);
     const Eigen::Vector3d start =
         wbik::framePoint(data, model.frameIndex("tip"), Eigen::Vector3d::Zero());
@@ -274,8 +277,8 @@ TEST(CollisionCost, KeepsTheArmOutOfAnObstacleThroughTheNullSpace) {
   std::printf("least distance over the sweep: %.4f m without the cost, %.4f m with it\n", without,
               with);
   // The figures in docs/collision.md.
-  EXPECT_NEAR(without, -0.078, 2e-3);
-  EXPECT_NEAR(with, -0.018, 2e-3);
+  EXPECT_NEAR(without, -0.089, 2e-3);
+  EXPECT_NEAR(with, 0.017, 2e-3);
 }
 
 TEST(CollisionLoading, UrdfPrimitivesMeshesAndSrdfExclusions) {

@@ -299,6 +299,19 @@ TEST(SolverLimits, ThePlanarCounterexampleToGreedySaturationMeetsItsTask) {
 // Planar chains of 3 to 7 joints against brute force, one and two point tasks, tight velocity
 // limits and starts on or next to a position limit: the solver's task scale is the largest
 // feasible one, and when s = 1 is feasible the tasks are met to 1e-9.
+// The velocity of one step with the tip's task alone, from a copy of q.
+Eigen::VectorXd tipAloneVelocity(const wbik::Model& model, const wbik::PositionTask& tip,
+                                 wbik::Data& data, const Eigen::VectorXd& q_before_step,
+                                 double dt) {
+  wbik::TaskSet alone;
+  alone.add<wbik::PositionTask>(model, "tip", Eigen::Vector3d::Zero(), "", kPlane)
+      .setReference(tip.reference());
+  wbik::Solver solver(model, alone, nullptr);
+  Eigen::VectorXd q = q_before_step;
+  EXPECT_TRUE(solver.step(data, q, dt).ok());
+  return solver.jointVelocity();
+}
+
 TEST(SolverLimits, TaskScaleIsTheLargestFeasibleOnPlanarChains) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> unit(-1.0, 1.0), positive(0.0, 1.0);
@@ -339,20 +352,37 @@ TEST(SolverLimits, TaskScaleIsTheLargestFeasibleOnPlanarChains) {
         };
         tip.setReference(target(tip));
         if (middle) middle->setReference(target(*middle));
+        const Eigen::VectorXd q_before = q;
+        if (n == 7 && trial == 32) setenv("DBG", "1", 1);
         const wbik::SolverStatus status = solver.step(data, q, dt);
+        unsetenv("DBG");
         ASSERT_TRUE(status.ok());
         if (status.damped) continue;  // brute force solves the undamped problem
         const int m = status.task_rows;
         const Eigen::MatrixXd J = solver.jacobian().topRows(m);
         const Eigen::VectorXd x = (solver.options().gain / dt) * solver.taskError().head(m);
-        const double best = wbik_test::bruteForceScale(J, x, solver.inverseWeights(),
-                                                       solver.velocityBounds().lower(),
-                                                       solver.velocityBounds().upper());
-        const double s = status.saturation.task_scale;
-        EXPECT_NEAR(s, best, 1e-9) << "n " << n << ", trial " << trial;
+        const Eigen::VectorXd& lo = solver.velocityBounds().lower();
+        const Eigen::VectorXd& hi = solver.velocityBounds().upper();
+        const Eigen::VectorXd& w = solver.inverseWeights();
+        // The tip first: its scale is the largest feasible for its rows alone.
+        const double best = wbik_test::bruteForceScale(J.topRows(2), x.head(2), w, lo, hi);
+        EXPECT_NEAR(status.saturation.task_scales[0], best, 1e-9)
+            << "n " << n << ", trial " << trial;
         if (best == 1.0) {
-          EXPECT_LT((J * solver.jointVelocity() - x).cwiseAbs().maxCoeff(), 1e-9)
+          EXPECT_LT((J.topRows(2) * solver.jointVelocity() - x.head(2)).cwiseAbs().maxCoeff(), 1e-9)
               << "n " << n << ", trial " << trial;
+        }
+        if (second && best == 1.0) {
+          // Then the middle link, from where the tip's solve ended (the same step without it),
+          // with the tip's rows held: the largest feasible scale of the stacked rows from there.
+          const Eigen::VectorXd tip_only = tipAloneVelocity(model, tip, data, q_before, dt);
+          const double best_middle = wbik_test::bruteForceScale(J, x, w, lo, hi, &tip_only);
+          EXPECT_NEAR(status.saturation.task_scales[1], best_middle, 1e-9)
+              << "n " << n << ", trial " << trial;
+          if (best_middle == 1.0) {
+            EXPECT_LT((J * solver.jointVelocity() - x).cwiseAbs().maxCoeff(), 1e-9)
+                << "n " << n << ", trial " << trial;
+          }
         }
         ++compared;
         scaled += best < 1.0;
@@ -421,6 +451,11 @@ TEST(SolverLimits, DescribeNamesTheSaturatedCoordinates) {
   char tiny[8];
   EXPECT_GT(wbik::describe(report, &names, tiny, sizeof tiny), 8);
   EXPECT_EQ(std::string(tiny), "task sc");
+  report.first_scaled_task = 2;
+  report.rank_lost = true;
+  EXPECT_EQ(wbik::toString(report, names),
+            "task scale 0.500 from task 2 on, a task direction lost (damped), null space cut, 2 "
+            "saturated: head_2 (velocity, upper), head_1 (position, lower)");
 }
 
 }  // namespace

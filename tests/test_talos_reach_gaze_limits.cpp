@@ -25,13 +25,15 @@ constexpr double kGazeTurn = 88.0 * rg::kPi / 180.0;
 
 struct GazeRun {
   int steps = 0, failed = 0;
-  double max_hand_error = 0.0;      // m, after every step
-  double smallest_scale = 1.0;      // task scale over the run
-  double gaze_lag_at_half = 0.0;    // rad, camera axis to the final target at t = 0.5 s
-  double final_gaze_angle = 0.0;    // rad, to the final target at the end
-  int head_saturated_steps = 0;     // steps with a head joint held at a limit
-  bool head_named = false;          // the status line names head_2_joint (velocity)
-  double worst_limit_excess = 0.0;  // beyond any position or velocity limit, driven joints
+  double max_hand_error = 0.0;       // m, after every step
+  double smallest_scale = 1.0;       // task scale over the run
+  double smallest_hand_scale = 1.0;  // the hand tasks' own scales over the run
+  bool only_gaze_scaled = true;      // every scaled step scaled the gaze (task 2) alone
+  double gaze_lag_at_half = 0.0;     // rad, camera axis to the final target at t = 0.5 s
+  double final_gaze_angle = 0.0;     // rad, to the final target at the end
+  int head_saturated_steps = 0;      // steps with a head joint held at a limit
+  bool head_named = false;           // the status line names head_2_joint (velocity)
+  double worst_limit_excess = 0.0;   // beyond any position or velocity limit, driven joints
 };
 
 // `sweep_rate` > 0: the gaze target moves along the arc to the final one at this rate (rad/s);
@@ -94,6 +96,9 @@ GazeRun run(const wbik::Model& model, double sweep_rate) {
     ++result.steps;
     const wbik::SaturationReport& s = status.saturation;
     result.smallest_scale = std::min(result.smallest_scale, s.task_scale);
+    result.smallest_hand_scale =
+        std::min({result.smallest_hand_scale, s.task_scales[0], s.task_scales[1]});
+    if (s.task_scale < 1.0) result.only_gaze_scaled &= s.first_scaled_task == 2;
     bool head_held = false;
     for (int i = 0; i < s.listed(); ++i) {
       const wbik::SaturatedCoordinate& c = s.coordinates[static_cast<std::size_t>(i)];
@@ -153,23 +158,26 @@ TEST(TalosReachGazeLimits, HandsTrackWhileTheGazeLagsAtTheHeadsSpeedLimit) {
       1e3 * r.max_hand_error, r.head_saturated_steps, r.gaze_lag_at_half);
 }
 
-TEST(TalosReachGazeLimits, AGazeTargetThatJumpsScalesTheTasksAndNeverFails) {
-  // With one task scale for all tasks (docs/limits.md), a jump of 88 degrees asks for
-  // 1.5 rad / dt at the camera: s falls far below 1 and the hands slow down with the gaze, but
-  // no step fails, no limit is exceeded and the status names the head joints.
+TEST(TalosReachGazeLimits, AGazeTargetThatJumpsScalesTheGazeAloneAndNeverFails) {
+  // A jump of 88 degrees asks for 1.5 rad / dt at the camera. Tasks are scaled in the reverse of
+  // their order (docs/limits.md): the gaze, added last, falls far below 1 while the hands, added
+  // first, keep their scale of 1 and track; no step fails, no limit is exceeded and the status
+  // names the head joints.
   const std::string path = wbik_test::sharedUrdfDir() + "/talos_full_v2.urdf";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent";
   const GazeRun r = run(talos(), 0.0);
   EXPECT_EQ(r.failed, 0);
   EXPECT_EQ(r.steps, 3000);
   EXPECT_LT(r.smallest_scale, 0.01);
-  EXPECT_GT(r.max_hand_error, 0.01);  // measured 19.2 mm: the hands wait for the gaze
-  EXPECT_LT(r.max_hand_error, 0.025);
+  EXPECT_EQ(r.smallest_hand_scale, 1.0);
+  EXPECT_TRUE(r.only_gaze_scaled);
+  EXPECT_LT(r.max_hand_error, 1e-3);
+  EXPECT_GT(r.gaze_lag_at_half, 0.1);  // the gaze lags: still off its target after 0.5 s
   EXPECT_TRUE(r.head_named);
   EXPECT_LE(r.worst_limit_excess, 1e-9);
   EXPECT_LT(r.final_gaze_angle, 1e-3);
   std::printf(
-      "jump: smallest task scale %.2e, largest hand error %.1f mm, gaze %.3f rad off "
+      "jump: smallest task scale %.2e, largest hand error %.3f mm, gaze %.3f rad off "
       "after 0.5 s\n",
       r.smallest_scale, 1e3 * r.max_hand_error, r.gaze_lag_at_half);
 }

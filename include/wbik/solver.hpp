@@ -155,6 +155,8 @@ class Solver {
       set->gradient_only.reserve(static_cast<std::size_t>(nv));
     }
     held_columns_.reserve(static_cast<std::size_t>(nv));
+    task_row_ends_.reserve(static_cast<std::size_t>(m));
+    task_of_row_block_.reserve(static_cast<std::size_t>(m));
     for (int j = 0; j < model.numJoints(); ++j) {
       const std::size_t u = static_cast<std::size_t>(j);
       if (model.mimicMultipliers()[u] != 1.0 || model.mimicOffsets()[u] != 0.0)
@@ -609,10 +611,31 @@ class Solver {
     problem.null_space_velocity = null_space_velocity_.data();
     problem.lower = bounds_.lower().data();
     problem.upper = bounds_.upper().data();
+    // Each task its own block, in the task set's order (the prioritised form).
+    task_row_ends_.clear();
+    task_of_row_block_.clear();
+    for (int t = 0; t < tasks_.numTasks(); ++t) {
+      const Task& task = tasks_.task(t);
+      if (!task.active() || task.dim() == 0 || task_row_ends_.size() == task_row_ends_.capacity())
+        continue;
+      task_row_ends_.push_back(tasks_.rowOffset(t) + task.dim());
+      task_of_row_block_.push_back(t);
+    }
+    problem.task_row_ends = task_row_ends_.data();
+    problem.num_tasks = static_cast<int>(task_row_ends_.size());
+    problem.rank_loss_damping = options_.max_damping;
     const SaturatedSolveResult result = saturated_.solve(problem, qdot_.data());
 
     SaturationReport& report = status.saturation;
     report.task_scale = result.task_scale;
+    report.rank_lost = result.rank_lost;
+    for (int b = problem.num_tasks; b-- > 0;) {
+      const int task = task_of_row_block_[static_cast<std::size_t>(b)];
+      const double scale = saturated_.taskScale(b);
+      if (task < SaturationReport::kTaskCapacity)
+        report.task_scales[static_cast<std::size_t>(task)] = scale;
+      if (scale < 1.0) report.first_scaled_task = task;
+    }
     report.full_null_space = result.full_null_space;
     auto add = [&](int c, BoundSide side) {
       const LimitKind kind = bounds_.kindOf(c, side, q, dt);
@@ -687,6 +710,7 @@ class Solver {
   std::vector<bool> written_;
   ColumnSet step_columns_, solve_columns_;
   std::vector<int> held_columns_;
+  std::vector<int> task_row_ends_, task_of_row_block_;
   std::vector<int> mimic_joints_;  // joints whose position is not their coordinate
   Eigen::VectorXd active_weight_, clamp_lower_, clamp_upper_;
   JointVelocityBounds bounds_;

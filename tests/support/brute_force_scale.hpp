@@ -1,10 +1,10 @@
 #pragma once
 // The optimum of max s s.t. J qdot = s xdot + (1 - s) J q0, lo <= qdot <= hi (q0 the box's point
-// nearest zero) by brute force: every assignment of each coordinate to {free, at its lower
-// bound, at its upper bound} is solved with the W^-1-weighted least-norm solution of the free
-// ones, and the largest s at which that stays in the box is taken. A vertex of the linear
-// programme has free columns spanning the task rows, or is the end of a segment of such a set,
-// so the maximum over assignments is the optimum. 3^n solves: for n <= 9 or so.
+// nearest zero, or a given start in the box) by brute force: every assignment of each coordinate to
+// {free, at its lower bound, at its upper bound} is solved with the W^-1-weighted least-norm
+// solution of the free ones, and the largest s at which that stays in the box is taken. A vertex of
+// the linear programme has free columns spanning the task rows, or is the end of a segment of such
+// a set, so the maximum over assignments is the optimum. 3^n solves: for n <= 9 or so.
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -15,13 +15,13 @@ namespace wbik_test {
 // The largest s in [0, 1] over all assignments (-1 if none is feasible).
 inline double bruteForceScale(const Eigen::MatrixXd& J, const Eigen::VectorXd& x,
                               const Eigen::VectorXd& w, const Eigen::VectorXd& lo,
-                              const Eigen::VectorXd& hi) {
+                              const Eigen::VectorXd& hi, const Eigen::VectorXd* start = nullptr) {
   struct {
     const Eigen::MatrixXd& J;
     const Eigen::VectorXd &x, &w, &lo, &hi;
   } P{J, x, w, lo, hi};
   const int m = static_cast<int>(P.J.rows()), n = static_cast<int>(P.J.cols());
-  const Eigen::VectorXd q0 = P.lo.cwiseMax(0.0).cwiseMin(P.hi);
+  const Eigen::VectorXd q0 = start ? *start : Eigen::VectorXd(P.lo.cwiseMax(0.0).cwiseMin(P.hi));
   const Eigen::VectorXd offset = P.J * q0, shifted = P.x - offset;
   double best = -1.0;
   int assignments = 1;

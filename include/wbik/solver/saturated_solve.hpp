@@ -4,7 +4,7 @@
 // regularisation R of J W^-1 J^T (row softness, singularity damping), the task velocity xdot and
 // the null-space velocity qn = -alpha W^-1 grad.
 //
-// Two levels, the task before the null-space term:
+// Two levels, the tasks before the null-space term:
 //  1. The largest task scale s in [0, 1] for which J qdot = s xdot has a solution in the box, and
 //     the solution of least W-norm, min 1/2 qdot^T W qdot, among them. It follows the solution
 //     of that box-constrained problem as s grows from 0 (a parametric active set): a free
@@ -12,6 +12,20 @@
 //     is released. It stops at s = 1 or where fixing the next coordinate would leave the free
 //     columns unable to span the task rows (then no larger s is feasible). Unlike greedy
 //     saturation in the null space, which never releases, this is scale-optimal.
+//     With the rows split into tasks (task_row_ends), this runs task by task in their order, as
+//     the prioritised form of saturation in the null space: task k gets the largest s_k with
+//     J_k qdot = s_k xdot_k while the rows of tasks 0..k-1 keep the velocity they reached, so a
+//     limit that stops a later task (the gaze) leaves the earlier ones (the hands) whole. With
+//     every task feasible at s = 1 this is the same qdot as one solve of all rows: the least-norm
+//     point of nested affine sets, reached one set at a time.
+//     With rank_loss_damping > 0 a task's path does not stop where fixing a coordinate would
+//     leave the free columns short of one of its directions (where plain saturation in the null
+//     space stops): the coordinate is fixed all the same and the task's own rows turn soft, damped
+//     least squares with lambda^2 on their diagonal (the earlier tasks' rows stay hard), and the
+//     path goes on to s = 1. The direction the limits took away then lags while the rest of the
+//     task goes on: a hand whose elbow is at its limit slides along it instead of stopping. The
+//     task's scale is still the largest s met exactly; the result says that the damping was
+//     engaged.
 //  2. The null-space term moved toward qn within the freedom the task leaves: qdot + beta d,
 //     d = P (qn - qdot) with P the W^-1-weighted projector onto the null space of the free
 //     columns, beta as large as the box allows; the coordinate that stops it is fixed at its
@@ -44,10 +58,18 @@ struct SaturatedSolveProblem {
   const double* null_space_velocity = nullptr;  // per coordinate (indexed by c)
   const double* lower = nullptr;                // per coordinate: the box
   const double* upper = nullptr;
+  /// One past the last row of each task, ascending, the last = rows; null: all rows one task.
+  const int* task_row_ends = nullptr;
+  int num_tasks = 0;
+  /// lambda^2 on a task's rows once saturation has left it short of a direction; 0 stops there.
+  double rank_loss_damping = 0.0;
 };
 
 struct SaturatedSolveResult {
+  /// The smallest of the tasks' scales (SaturatedSolve::taskScale).
   double task_scale = 1.0;
+  /// Some task went on damped after the limits took one of its directions away.
+  bool rank_lost = false;
   bool full_null_space = true;
   /// Active-set changes of both levels; the cap (4 nv + 8 each) is a guard against cycling on
   /// degenerate problems, after which the last feasible point is returned.
@@ -81,6 +103,7 @@ class SaturatedSolve {
     free_weights_.setZero(nv);
     weight_of_.setZero(nv);
     zero_.setZero(nv);
+    task_scales_.setOnes(m);
     bound_.setZero(nv);
     slope_.setZero(nv);
     offset_q_.setZero(nv);
@@ -113,7 +136,21 @@ class SaturatedSolve {
       if (pinned_[u]) fix(c, BoundState::AtUpper, 0.0);
     }
     const int m = std::min(p.rows, max_rows_);
-    result.task_scale = m > 0 ? taskLevel(p, m, result.iterations) : 1.0;
+    num_tasks_ = p.task_row_ends && p.num_tasks > 0 ? std::min(p.num_tasks, max_rows_) : 1;
+    for (int task = 0, begin = 0; task < num_tasks_; ++task) {
+      const int end = num_tasks_ == 1 ? m : std::min(p.task_row_ends[task], m);
+      if (end <= begin) {
+        task_scales_[task] = 1.0;
+        continue;
+      }
+      if (begin > 0) startFromCurrent(p);
+      damping_ = 0.0;
+      damped_from_ = begin;
+      task_scales_[task] = taskLevel(p, end, begin, result.iterations);
+      result.rank_lost |= damping_ > 0.0;
+      result.task_scale = std::min(result.task_scale, task_scales_[task]);
+      begin = end;
+    }
     for (int k = 0; k < n; ++k) {
       const int c = p.columns[k];
       qdot_[c] += origin_[c];
@@ -131,6 +168,8 @@ class SaturatedSolve {
   /// After solve(): the coordinate's place in the box, and the fixed ones in the order fixed.
   BoundState state(int c) const { return state_[static_cast<std::size_t>(c)]; }
   const std::vector<int>& fixedInOrder() const { return order_; }
+  /// After solve(): the scale of task k (k < the problem's num_tasks, or 0 for one task).
+  double taskScale(int k) const { return task_scales_[k]; }
 
  private:
   void fix(int c, BoundState side, double value) {
@@ -169,6 +208,8 @@ class SaturatedSolve {
                          static_cast<int>(free_columns_.size()), zero_.data(), A);
     for (int r = 0; r < m; ++r)
       A[r * m + r] += p.regularization[r];
+    for (int r = damped_from_; r < m; ++r)
+      A[r * m + r] += damping_;
     return detail::factorLdlt(m, A, 0.0, factor_.data(), inverse_diagonal_.data(), work_.data());
   }
   void solveInPlace(int m, double* b) const {
@@ -245,8 +286,31 @@ class SaturatedSolve {
     return false;
   }
 
-  // Level 1 (see the top of the file); leaves the solution in qdot_ and returns s.
-  double taskLevel(const SaturatedSolveProblem& p, int m, int& iterations) {
+  // The next task starts where the last one ended: q0 := the current qdot and the box shifted to
+  // it. The coordinates the last task fixed start free (on their bound): the earlier rows are
+  // held by J delta = 0, and the path fixes again at s = 0 what the next task pushes out.
+  void startFromCurrent(const SaturatedSolveProblem& p) {
+    order_.clear();
+    for (int k = 0; k < p.num_columns; ++k) {
+      const int c = p.columns[k];
+      const double lo = p.lower[c], hi = p.upper[c];
+      const double current = std::min(std::max(origin_[c] + qdot_[c], lo), hi);
+      if (pinned_[static_cast<std::size_t>(c)]) {
+        order_.push_back(c);
+        bound_[c] = 0.0;
+      } else {
+        state_[static_cast<std::size_t>(c)] = BoundState::Free;
+      }
+      origin_[c] = current;
+      shifted_lower_[c] = lo - current;
+      shifted_upper_[c] = hi - current;
+      qdot_[c] = 0.0;
+    }
+  }
+
+  // Level 1 (see the top of the file) for rows [0, m) of which [0, first) keep J q0; leaves the
+  // solution in qdot_ and returns s.
+  double taskLevel(const SaturatedSolveProblem& p, int m, int first, int& iterations) {
     const int n = p.num_columns;
     // J q0, q0 the box's point nearest zero: the start of the path, s = 0.
     offset_.head(m).setZero();
@@ -256,12 +320,12 @@ class SaturatedSolve {
         offset_.head(m) += origin_[c] * Eigen::Map<const Eigen::VectorXd>(column(p, c), m);
     }
     for (int i = 0; i < m; ++i)
-      shifted_task_[i] = p.task_velocity[i] - offset_[i];
+      shifted_task_[i] = i < first ? 0.0 : p.task_velocity[i] - offset_[i];
     const int cap = 4 * n + 8;
-    double s = 0.0;
+    double s = 0.0, exact = 1.0;  // exact: the scale at which the task's rows turned soft
     int last_changed = -1;
     for (int iteration = 0;; ++iteration) {
-      if (!evaluate(p, m)) return s;  // no free column left and no regularisation
+      if (!evaluate(p, m)) return std::min(s, exact);  // no free column, no regularisation
       double next = 1.0;
       int event = -1;
       BoundState event_side = BoundState::Free;
@@ -296,16 +360,23 @@ class SaturatedSolve {
         const int c = p.columns[k];
         if (isFree(c)) qdot_[c] = s * slope_[c] + offset_q_[c];
       }
-      if (event < 0 || s >= 1.0) return 1.0;
-      if (iteration >= cap) return s;
+      if (event < 0 || s >= 1.0) return exact;
+      if (iteration >= cap) return std::min(s, exact);
       ++iterations;
       if (event_side == BoundState::Free) {
         release(event);
       } else if (canFix(p, m, event)) {
         fix(event, event_side,
             event_side == BoundState::AtUpper ? shifted_upper_[event] : shifted_lower_[event]);
-      } else if (!exchange(p, m, event, event_side, s)) {
-        return s;  // no larger scale is feasible
+      } else if (damping_ == 0.0 && exchange(p, m, event, event_side, s)) {
+        // A fixed coordinate left in exchange.
+      } else if (damping_ == 0.0 && p.rank_loss_damping > 0.0) {
+        exact = s;  // no larger scale is feasible exactly: the task's rows turn soft
+        damping_ = p.rank_loss_damping;
+        fix(event, event_side,
+            event_side == BoundState::AtUpper ? shifted_upper_[event] : shifted_lower_[event]);
+      } else {
+        return std::min(s, exact);  // no larger scale is feasible
       }
       last_changed = event;
     }
@@ -379,13 +450,16 @@ class SaturatedSolve {
   }
 
   int max_rows_;
+  int num_tasks_ = 1;
+  double damping_ = 0.0;  // on rows [damped_from_, m) of the current task after a loss of rank
+  int damped_from_ = 0;
   Eigen::VectorXd gram_, factor_, inverse_diagonal_, column_, y_task_, y_rest_, offset_;
   Eigen::VectorXd shifted_task_, work_;
   std::vector<BoundState> state_;
   std::vector<bool> pinned_, decoupled_;
   std::vector<int> order_, free_columns_;
   Eigen::VectorXd free_weights_, weight_of_, zero_, bound_, slope_, offset_q_, qdot_, direction_;
-  Eigen::VectorXd along_, rest_, origin_, shifted_lower_, shifted_upper_;
+  Eigen::VectorXd along_, rest_, origin_, shifted_lower_, shifted_upper_, task_scales_;
 };
 
 }  // namespace wbik

@@ -43,10 +43,19 @@ struct SaturationReport {
 
   // User-provided, so that a `const SolverStatus status;` compiles while the list itself is left
   // uninitialised (only the first `count` entries are ever read).
-  SaturationReport() {}
+  SaturationReport() { task_scales.fill(1.0); }
 
-  /// The factor the task velocity was scaled by (1: the tasks are met as without limits).
+  /// The smallest factor a task's velocity was scaled by (1: the tasks are met as without
+  /// limits). Tasks are scaled in the reverse of the task set's order: the first task scaled
+  /// below 1 is `first_scaled_task` (-1: none), every earlier one is met in full.
   double task_scale = 1.0;
+  int first_scaled_task = -1;
+  /// The scale of each of the first kTaskCapacity tasks of the task set (1 for inactive ones).
+  static constexpr int kTaskCapacity = 16;
+  std::array<double, kTaskCapacity> task_scales;
+  /// The limits took a direction away from a task, whose rows then went on damped (max_damping):
+  /// that direction lags while the rest of the task is met.
+  bool rank_lost = false;
   /// False when the null-space term (joint-limit cost) had to be reduced to fit the limits.
   bool full_null_space = true;
   /// Coordinates held at a bound of their q-dot box, in the order the solve fixed them.
@@ -57,6 +66,9 @@ struct SaturationReport {
   int listed() const { return count < kCapacity ? count : kCapacity; }
   void clear() {
     task_scale = 1.0;
+    first_scaled_task = -1;
+    task_scales.fill(1.0);
+    rank_lost = false;
     full_null_space = true;
     count = 0;
   }
@@ -86,6 +98,8 @@ inline int describe(const SaturationReport& report, const Names* names, char* ou
     used = std::min(size - 1, used + static_cast<std::size_t>(n));
   };
   put("task scale %.3f", report.task_scale);
+  if (report.first_scaled_task >= 0) put(" from task %d on", report.first_scaled_task);
+  if (report.rank_lost) put("%s", ", a task direction lost (damped)");
   if (!report.full_null_space) put("%s", ", null space cut");
   if (report.count == 0) {
     put("%s", ", no limit active");
