@@ -624,18 +624,23 @@ class Solver {
     problem.task_row_ends = task_row_ends_.data();
     problem.num_tasks = static_cast<int>(task_row_ends_.size());
     problem.rank_loss_damping = options_.max_damping;
-    const SaturatedSolveResult result = saturated_.solve(problem, qdot_.data());
+    SaturatedSolveResult result = saturated_.solve(problem, qdot_.data());
 
     SaturationReport& report = status.saturation;
-    report.task_scale = result.task_scale;
+
     report.rank_lost = result.rank_lost;
     for (int b = problem.num_tasks; b-- > 0;) {
       const int task = task_of_row_block_[static_cast<std::size_t>(b)];
-      const double scale = saturated_.taskScale(b);
+      double scale = saturated_.taskScale(b);
+      // Damped (near a singularity), the path treats the damping as softness and may run to
+      // s = 1 with the task far from met: report at most the part of xdot achieved along it.
+      if (status.damped) scale = std::min(scale, achievedFraction(b, m));
+      result.task_scale = std::min(result.task_scale, scale);
       if (task < SaturationReport::kTaskCapacity)
         report.task_scales[static_cast<std::size_t>(task)] = scale;
       if (scale < 1.0) report.first_scaled_task = task;
     }
+    report.task_scale = result.task_scale;
     report.full_null_space = result.full_null_space;
     auto add = [&](int c, BoundSide side) {
       const LimitKind kind = bounds_.kindOf(c, side, q, dt);
@@ -656,6 +661,21 @@ class Solver {
         report.full_null_space = false;
       }
     }
+  }
+
+  // x_b^T J_b qdot / |x_b|^2 over the rows of task block b, clamped to [0, 1].
+  double achievedFraction(int b, int m) const {
+    const int end = std::min(task_row_ends_[static_cast<std::size_t>(b)], m);
+    const int begin = b == 0 ? 0 : task_row_ends_[static_cast<std::size_t>(b) - 1];
+    double along = 0.0, squared = 0.0;
+    for (int r = begin; r < end; ++r) {
+      double achieved = 0.0;
+      for (int c : step_columns_.packed)
+        achieved += jacobian_(r, c) * qdot_[c];
+      along += task_velocity_[r] * achieved;
+      squared += task_velocity_[r] * task_velocity_[r];
+    }
+    return squared > 0.0 ? std::min(std::max(along / squared, 0.0), 1.0) : 1.0;
   }
 
   // A + lambda2 I = L D L^T into factor_ and inverse_diagonal_; false when not positive definite.

@@ -160,7 +160,54 @@ void bindSolver(py::module_& m) {
       .def_readwrite("unbounded_prismatic_range", &SolverOptions::unbounded_prismatic_range)
       .def_readwrite("clamp_velocity", &SolverOptions::clamp_velocity)
       .def_readwrite("clamp_position", &SolverOptions::clamp_position)
+      .def_readwrite("position_margin", &SolverOptions::position_margin)
+      .def_readwrite("acceleration_limits", &SolverOptions::acceleration_limits,
+                     "nv entries > 0 (inf: none for one), or empty for none")
       .def("__repr__", &optionsRepr);
+
+  // ---- what the joint limits did in a step (docs/limits.md) ----
+  py::enum_<LimitKind>(m, "LimitKind")
+      .value("POSITION", LimitKind::Position)
+      .value("VELOCITY", LimitKind::Velocity)
+      .value("ACCELERATION", LimitKind::Acceleration);
+  py::enum_<BoundSide>(m, "BoundSide")
+      .value("LOWER", BoundSide::Lower)
+      .value("UPPER", BoundSide::Upper);
+  py::class_<SaturatedCoordinate>(m, "SaturatedCoordinate")
+      .def_readonly("dof", &SaturatedCoordinate::dof)
+      .def_readonly("limit", &SaturatedCoordinate::limit)
+      .def_readonly("side", &SaturatedCoordinate::side)
+      .def("__repr__", [](const SaturatedCoordinate& c) {
+        return "SaturatedCoordinate(dof=" + std::to_string(c.dof) + ", limit=" + toString(c.limit) +
+               ", side=" + (c.side == BoundSide::Upper ? "upper" : "lower") + ")";
+      });
+  py::class_<SaturationReport>(m, "SaturationReport")
+      .def_readonly("task_scale", &SaturationReport::task_scale,
+                    "the smallest task scale (1: the tasks are met as without limits)")
+      .def_property_readonly(
+          "task_scales",
+          [](const SaturationReport& r) {
+            return std::vector<double>(r.task_scales.begin(), r.task_scales.end());
+          },
+          "the scale of each of the first 16 tasks of the task set (1 for inactive ones)")
+      .def_readonly("first_scaled_task", &SaturationReport::first_scaled_task)
+      .def_readonly("rank_lost", &SaturationReport::rank_lost)
+      .def_readonly("full_null_space", &SaturationReport::full_null_space)
+      .def_readonly("count", &SaturationReport::count)
+      .def_property_readonly(
+          "coordinates",
+          [](const SaturationReport& r) {
+            return std::vector<SaturatedCoordinate>(r.coordinates.begin(),
+                                                    r.coordinates.begin() + r.listed());
+          },
+          "the saturated coordinates in the order the solve fixed them")
+      .def("active", &SaturationReport::active)
+      .def(
+          "describe",
+          [](const SaturationReport& r, const std::vector<std::string>& names) {
+            return toString(r, names);
+          },
+          py::arg("names"), "the log line of wbik::toString, e.g. with model.dof_names");
 
   py::enum_<StepCode>(m, "StepCode")
       .value("OK", StepCode::Ok)
@@ -187,6 +234,7 @@ void bindSolver(py::module_& m) {
       .def_readwrite("damped", &SolverStatus::damped)
       .def_readwrite("velocity_clamped", &SolverStatus::velocity_clamped)
       .def_readwrite("position_clamped", &SolverStatus::position_clamped)
+      .def_readonly("saturation", &SolverStatus::saturation)
       .def("ok", &SolverStatus::ok)
       .def("__bool__", &SolverStatus::ok)
       .def("__repr__", &statusRepr);
