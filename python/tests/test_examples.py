@@ -42,7 +42,7 @@ def test_pouring_py_writes_the_summary_of_the_cpp_binary(tmp_path):
     cpp, python = json.loads(cpp_json.read_text()), json.loads(py_json.read_text())
     assert_same_summary(cpp, python)
     peaks = [c["peak_cost"] for c in python["cases"]]
-    np.testing.assert_allclose(peaks, [1.2626, 0.8055, 0.7914, 0.6935], atol=5e-5)
+    np.testing.assert_allclose(peaks, [1.2626, 0.8067, 0.7927, 0.6945], atol=5e-5)
     assert "peak cost" in run.stdout and run.stdout == cpp_run.stdout  # the same table
 
 

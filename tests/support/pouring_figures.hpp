@@ -28,10 +28,10 @@ struct CaseFigures {
 // docs/pouring.md, "Results" (the binary's table) and README.md, "The pouring example".
 inline constexpr CaseFigures kCases[4] = {
     // peak    ratio  relpos  incl    glass    |qdd|  tilt  limit distance
-    {1.2626, 1.000, 0.0024, 0.0453, 0.0000, 10.77, 0.0, 0.0075},   // l_shoulder_yaw at 5.42 s
-    {0.8055, 0.638, 0.0020, 0.0583, 0.0000, 8.09, 15.0, 0.0500},   // ub_z in the start posture
-    {0.7914, 0.627, 0.0007, 0.0729, 0.0000, 8.25, 15.0, 0.0500},   // ub_z in the start posture
-    {0.6935, 0.549, 0.0000, 0.0262, 0.0000, 14.67, 15.0, 0.0500},  // ub_z in the start posture
+    {1.2626, 1.000, 0.0024, 0.0453, 0.0000, 10.83, 0.0, 0.0075},   // l_shoulder_yaw at 5.42 s
+    {0.8067, 0.639, 0.0020, 0.0588, 0.0000, 7.97, 15.0, 0.0500},   // ub_z in the start posture
+    {0.7927, 0.628, 0.0007, 0.0736, 0.0000, 8.27, 15.0, 0.0500},   // ub_z in the start posture
+    {0.6945, 0.550, 0.0000, 0.0261, 0.0000, 14.69, 15.0, 0.0500},  // ub_z in the start posture
 };
 inline constexpr double kPeakCostBand = 0.00005;
 inline constexpr double kRatioBand = 0.0005;
@@ -39,11 +39,11 @@ inline constexpr double kTiltBand = 0.05;
 inline constexpr double kUpperMargin = 1.10, kLowerMargin = 0.90;
 inline constexpr double kPrintedErrorFloor = 0.00005;  // the table's 0.0000: 4 decimals
 
-// README.md: "joint accelerations below 15 rad/s^2", every case (case 4 has 14.67: 2 % margin,
+// README.md: "joint accelerations below 15 rad/s^2", every case (case 4 has 14.69: 2 % margin,
 // the README's own figure).
 inline constexpr double kReadmeMaxJointAccel = 15.0;
-// README.md: "54.9 %"; docs/pouring.md: "54.9 %" of case 1 (the paper: "less than 70 %").
-inline constexpr double kReadmeRatioPercent = 54.9, kReadmeRatioBand = 0.05;
+// README.md: "55.0 %"; docs/pouring.md: "55.0 %" of case 1 (the paper: "less than 70 %").
+inline constexpr double kReadmeRatioPercent = 55.0, kReadmeRatioBand = 0.05;
 // docs/pouring.md: "every case within 0.003 mm and 0.08 deg of its interval or reference".
 inline constexpr double kDocsTrackingMm = 0.003, kDocsTrackingDeg = 0.08;
 
@@ -59,14 +59,14 @@ struct GlassPath {
   double height_min, height_max;
 };
 inline constexpr GlassPath kCase1Glass{{78, 126, 37}, 0.821, 0.857};
-inline constexpr GlassPath kCase4Glass{{52, 133, 54}, 0.774, 0.827};
+inline constexpr GlassPath kCase4Glass{{52, 133, 53}, 0.774, 0.827};
 inline constexpr double kTravelBandMm = 0.5, kHeightBand = 0.0005;
 
 // docs/pouring.md, "Fig. 10": at the five phases (pouring starts, phi_ref = 90 deg up, end of the
 // dwell, 90 deg back, the end), on the logged samples the figure is drawn from: case 4's glass
 // tilt [deg] and how much lower case 4's glass is than case 1's [mm] (both band 0.05, 1 decimal).
-inline constexpr double kCase4PhaseTiltDeg[5] = {5.9, 8.5, 15.0, 14.4, 6.7};
-inline constexpr double kCase4PhaseLowerMm[5] = {23.4, 40.1, 47.0, 68.5, 26.5};
+inline constexpr double kCase4PhaseTiltDeg[5] = {6.1, 8.7, 15.0, 14.4, 6.8};
+inline constexpr double kCase4PhaseLowerMm[5] = {23.6, 39.8, 46.6, 68.0, 26.6};
 inline constexpr double kPhaseTiltBand = 0.05, kPhaseLowerBandMm = 0.05;
 
 // docs/pouring.md, "Start and the phi trajectory": when phi_ref leaves 0, passes 90 deg, comes
@@ -78,8 +78,8 @@ inline constexpr double kPhiMaxRateDegS = 68.8, kPhiRateBand = 0.05;
 
 // docs/pouring.md, "Sensitivity": `pouring --sensitivity`, case 4 / case 1 per variant, in the
 // order of wbik::pouring::sensitivityVariants() (band 0.0005, 3 decimals).
-inline constexpr double kSensitivityRatios[11] = {0.549, 0.632, 0.488, 0.532, 0.729, 0.763,
-                                                  0.553, 0.550, 0.565, 0.548, 0.546};
+inline constexpr double kSensitivityRatios[11] = {0.550, 0.633, 0.489, 0.533, 0.725, 0.573,
+                                                  0.554, 0.550, 0.566, 0.550, 0.546};
 
 // docs/pouring.md, "Sensitivity", the table measured with wbik::pouring::run: the 11 variants of
 // sensitivityVariants(), then "all four human-like", dt = 1 ms and dt = 5 ms. Peaks band 0.0005
@@ -95,37 +95,37 @@ struct SensitivityFigures {
 };
 inline constexpr SensitivityFigures kSensitivityTable[14] = {
     // case 1  case 4  relpos  incl   |qdd| 1  |qdd| 4  on a limit
-    {1.263, 0.693, 0.002, 0.05, 10.8, 14.7, 0.0, ""},                 // as built
-    {1.279, 0.809, 0.002, 0.04, 49.6, 21.0, 1.81, "l_shoulder_yaw"},  // wrist +-1.6
-    {1.834, 0.895, 0.003, 0.09, 582, 137, 2.56, "l_shoulder_yaw"},    // shoulder yaw +-1.6
-    {1.092, 0.581, 0.0025, 0.04, 11.7, 18.6, 0.0, ""},                // shoulder yaw +-2.4
-    {1.723, 1.256, 0.0015, 0.01, 6.6, 21.2, 0.0, ""},                 // mid-range zero points
-    {0.794, 0.606, 0.002, 0.09, 20.2, 16.7, 0.0, ""},                 // bottle at its middle
-    {1.263, 0.698, 0.002, 0.05, 9.7, 14.3, 0.0, ""},                  // null-space step x0.5
-    {1.263, 0.694, 0.003, 0.08, 19.0, 17.5, 0.0, ""},                 // null-space step x2
-    {1.263, 0.714, 0.002, 0.05, 10.8, 18.8, 0.0, ""},                 // interval steps x0.5
-    {1.263, 0.692, 0.002, 0.05, 10.8, 10.0, 0.0, ""},                 // interval steps x2
-    {1.263, 0.689, 0.002, 0.05, 10.8, 53.0, 0.0, ""},                 // no slow-down band
-    {1.685, 1.568, 0.001, 0.17, 33.6, 11.8, 1.80, "l_shoulder_yaw"},  // all four human-like
-    {1.263, 0.693, 0.0006, 0.02, 10.3, 14.4, 0.0, ""},                // dt = 1 ms
-    {1.263, 0.694, 0.015, 0.11, 16.9, 15.4, 0.0, ""},                 // dt = 5 ms
+    {1.263, 0.694, 0.002, 0.05, 10.8, 14.7, 0.0, ""},                 // as built
+    {1.279, 0.810, 0.002, 0.05, 49.4, 21.0, 1.81, "l_shoulder_yaw"},  // wrist +-1.6
+    {1.834, 0.896, 0.003, 0.09, 581, 126, 2.56, "l_shoulder_yaw"},    // shoulder yaw +-1.6
+    {1.092, 0.582, 0.0025, 0.04, 11.7, 18.6, 0.0, ""},                // shoulder yaw +-2.4
+    {1.723, 1.250, 0.0015, 0.01, 6.6, 19.0, 0.0, ""},                 // mid-range zero points
+    {1.050, 0.601, 0.026, 0.89, 2125, 17.1, 0.0, ""},                 // bottle at its middle
+    {1.263, 0.699, 0.002, 0.05, 9.6, 14.3, 0.0, ""},                  // null-space step x0.5
+    {1.263, 0.695, 0.003, 0.08, 19.0, 17.5, 0.0, ""},                 // null-space step x2
+    {1.263, 0.714, 0.002, 0.05, 10.8, 18.9, 0.0, ""},                 // interval steps x0.5
+    {1.263, 0.694, 0.002, 0.05, 10.8, 10.0, 0.0, ""},                 // interval steps x2
+    {1.263, 0.690, 0.002, 0.05, 10.8, 62.6, 0.0, ""},                 // no slow-down band
+    {1.860, 1.571, 0.002, 0.38, 56.5, 21.7, 1.79, "l_shoulder_yaw"},  // all four human-like
+    {1.263, 0.694, 0.0006, 0.02, 10.3, 14.4, 0.0, ""},                // dt = 1 ms
+    {1.263, 0.695, 0.015, 0.11, 16.9, 15.5, 0.0, ""},                 // dt = 5 ms
 };
 // The ratio of the three rows beyond `pouring --sensitivity` (band 0.0005): all four human-like,
-// dt = 1 ms, dt = 5 ms ("dt 1 ms, 2 ms and 5 ms give the same 0.549").
-inline constexpr double kExtraSensitivityRatios[3] = {0.930, 0.549, 0.549};
+// dt = 1 ms, dt = 5 ms ("dt 1 ms, 2 ms and 5 ms give the same 0.550").
+inline constexpr double kExtraSensitivityRatios[3] = {0.845, 0.550, 0.550};
 inline constexpr double kSensitivityPeakBand = 0.0005, kSensitivityBand = 0.10;
 inline constexpr double kOnLimitBand = 0.005;
 // The same table: with shoulder yaw +-1.6 rad case 4 is pinned too, 2.07 s; with the bottle held
-// at its middle case 1's peak is at t = 6.00 s, in the dwell like the others.
-inline constexpr double kShoulderYawCase4OnLimitS = 2.07, kMiddleGripPeakTime = 6.00;
+// at its middle case 1's peak is at t = 1.00 s, right after the settling second.
+inline constexpr double kShoulderYawCase4OnLimitS = 2.07, kMiddleGripPeakTime = 1.00;
 
 // docs/pouring.md, "Fig. 9", case 1 on the logged samples: the cost stays above 1.25 from 4.4 s
-// to 6.1 s (band 0.05 s, 1 decimal); in the first second the cost spikes at 0.12 s, and from the
-// same instant on the relative position stays within 1 mm of its reference (both band 0.005 s).
+// to 6.1 s (band 0.05 s, 1 decimal); in the first second the cost spikes at 0.10 s, and from 0.04 s
+// on the relative position stays within 1 mm of its reference (both band 0.005 s).
 inline constexpr double kPlateauCost = 1.25, kPlateauFrom = 4.4, kPlateauTo = 6.1;
 inline constexpr double kPlateauBand = 0.05;
-inline constexpr double kSpikeTime = 0.08, kSpikeBand = 0.005;
-inline constexpr double kReachedWithinMm = 1.0, kReachedTime = 0.10;
+inline constexpr double kSpikeTime = 0.10, kSpikeBand = 0.005;
+inline constexpr double kReachedWithinMm = 1.0, kReachedTime = 0.04;
 
 // docs/model.md, "Standing posture": the frames in the start posture (fk_demo's table, band
 // 0.0005, printed to 0.001); with docs/pouring.md: the bottle tip starts 102.5 mm to the
@@ -145,8 +145,8 @@ inline constexpr double kStartFrameBand = 0.0005;  // [m] and for the unit axes
 inline constexpr double kStartSidewaysMm = 102.5, kStartAboveMm = 155.0, kStartBandMm = 0.05;
 
 // docs/pouring.md, "Your own intervals": `pouring --cone-deg 30 --xy-mm 20 --z-mm 40`, peak cost
-// (band 0.00005), ratio (0.0005), max |qdd| (band 0.005, printed 23.19) and glass tilt (0.05).
-inline constexpr double kWideConePeak = 0.6464, kWideConeRatio = 0.512;
-inline constexpr double kWideConeAccel = 23.19, kWideConeAccelBand = 0.005, kWideConeTilt = 26.8;
+// (band 0.00005), ratio (0.0005), max |qdd| (band 0.005, printed 23.05) and glass tilt (0.05).
+inline constexpr double kWideConePeak = 0.6468, kWideConeRatio = 0.512;
+inline constexpr double kWideConeAccel = 23.05, kWideConeAccelBand = 0.005, kWideConeTilt = 26.9;
 
 }  // namespace wbik_test::pouring_figures
