@@ -85,7 +85,7 @@ void pouringStepWbik(benchmark::State& state, WbikPouring& pouring_step) {
       benchmark::Counter(saturated, benchmark::Counter::kAvgIterations);
 }
 
-/// BM_PouringStep/within_limits: the example's own closed loop of case 4 after the first 0.1 s,
+/// BM_PouringStep/within_limits: the example's own closed loop of case 4 after the first 0.2 s,
 /// where it has settled onto its task: each iteration is the next step of the run from the
 /// configuration the last one left, with the run's inclination reference, cycling through the
 /// pour and the return (the run ends where it started, upright). No joint limit is reached
@@ -105,7 +105,7 @@ struct WithinLimitsPouring {
     // The references of the run, from a run of its own; this scenario steps to the end of the
     // settling, so that its intervals carry the run's state from there on.
     pouring::Scenario run(model, pouring::paperCases()[3], settings);
-    const int settle = static_cast<int>(std::lround(0.1 / settings.dt));
+    const int settle = static_cast<int>(std::lround(0.2 / settings.dt));
     const int steps = static_cast<int>(std::lround(settings.duration / settings.dt));
     for (int k = 0; k < steps; ++k) {
       const double t = run.time();
