@@ -190,3 +190,45 @@ TEST(WeightedGram, ANaNInAListedColumnReachesTheDiagonal) {
 }
 
 }  // namespace
+
+TEST(WeightedGram, AnOuterProductAddsOrRemovesOneColumnExactlyOnIntegers) {
+  std::mt19937 rng(56);
+  for (int m = 1; m <= 14; ++m) {
+    Problem p = randomProblem(m, 25, rng, true);
+    if (p.columns.size() < 2) continue;
+    std::vector<double> A = p.run(false, 0.0);
+    // Column `leaving` leaves the sum, column `joining` (not listed) joins it.
+    const std::size_t k = rng() % p.columns.size();
+    const int leaving = p.columns[k];
+    const double leaving_weight = p.w[k];
+    int joining = 0;
+    while (std::find(p.columns.begin(), p.columns.end(), joining) != p.columns.end())
+      ++joining;
+    const double joining_weight = 3.0;
+    const std::vector<double> before = A;
+    wbik::detail::addWeightedOuterProduct(m, &p.J[static_cast<std::size_t>(leaving * p.stride)],
+                                          -leaving_weight, A.data());
+    wbik::detail::addWeightedOuterProduct(m, &p.J[static_cast<std::size_t>(joining * p.stride)],
+                                          joining_weight, A.data());
+    Problem changed = p;
+    changed.columns.erase(changed.columns.begin() + static_cast<std::ptrdiff_t>(k));
+    changed.w.erase(changed.w.begin() + static_cast<std::ptrdiff_t>(k));
+    changed.columns.insert(
+        std::lower_bound(changed.columns.begin(), changed.columns.end(), joining), joining);
+    const auto at = std::find(changed.columns.begin(), changed.columns.end(), joining);
+    changed.w.insert(changed.w.begin() + (at - changed.columns.begin()), joining_weight);
+    const std::vector<double> expected = changed.run(false, 0.0);
+    for (int r = 0; r < m; ++r)
+      for (int s = 0; s <= r; ++s)
+        ASSERT_EQ(A[static_cast<std::size_t>(r * m + s)],
+                  expected[static_cast<std::size_t>(r * m + s)])
+            << "m = " << m << ", (" << r << ", " << s << ")";
+    // Nothing outside the m x m lower triangle is touched (row m, the gradient's, stays).
+    for (std::size_t i = 0; i < A.size(); ++i) {
+      const int r = static_cast<int>(i) / m, s = static_cast<int>(i) % m;
+      if (r >= m || s > r) {
+        ASSERT_EQ(bits(A[i]), bits(before[i])) << "m = " << m << ", entry " << i;
+      }
+    }
+  }
+}
