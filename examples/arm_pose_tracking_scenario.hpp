@@ -54,10 +54,15 @@ struct Settings {
   double period = 4.0;  // s per lap
   int laps = 2;
   double dt = 1e-3;  // s, the control period
-  /// "free" only: half-sizes of the box around the circle point (m) and eq. 10's step width.
+  /// "free" only: half-sizes of the box around the circle point (m), eq. 10's rate (m^2/s,
+  /// alpha = rate * dt) and the speed cap of the command (m/s; 0 keeps the interval's default,
+  /// its narrowest width per 0.1 s).
   Eigen::Vector3d box_half_sizes = Eigen::Vector3d(0.02, 0.02, 0.0);
-  double box_step_width = 1e-4;
-  double box_max_step = 1e-5;  // m per step: 1 cm/s at 1 kHz
+  double box_rate = 0.1;
+  double box_max_speed = 0.01;
+  /// Start in the ready posture even when the model's zero points are elsewhere (a model loaded
+  /// without loadArm()); otherwise the run starts at the zero points.
+  bool start_ready = false;
 };
 
 /// Figures of one run, measured at each step with a fresh forward kinematics of the new q.
@@ -71,6 +76,8 @@ struct Result {
   double final_free_rotation = 0.0;   // rad, rotation about the gripper axis from the start
   double mean_cost = 0.0;             // joint-limit cost H (eq. 4), averaged over the run
   double min_limit_margin = 0.0;      // rad, smallest distance of an arm joint to its limit
+  double max_command_speed = 0.0;     // m/s, of the box's displacement (0 without the box)
+  int velocity_clamped_steps = 0;     // steps in which a joint's velocity bound was active
 };
 
 /// Runs the circle; `free_axis`: the second variant (rotation about the gripper axis free and a
@@ -82,9 +89,9 @@ inline Result run(const Model& model, bool free_axis, const Settings& settings =
       tasks.add<PoseTask>(model, kTool, Eigen::Vector3d::Zero(), "", Axes(), rotation_axes);
   BoxInterval* box = nullptr;
   if (free_axis) {
-    box =
-        &tasks.attachInterval<BoxInterval>(tool, settings.box_half_sizes, settings.box_step_width);
-    box->setMaxStep(settings.box_max_step);
+    box = &tasks.attachInterval<BoxInterval>(tool, settings.box_half_sizes, settings.box_rate,
+                                             settings.dt);
+    if (settings.box_max_speed > 0.0) box->setMaxSpeed(settings.box_max_speed);
   }
   const JointLimitCost cost(model);
   Solver solver(model, tasks, &cost);
@@ -95,6 +102,9 @@ inline Result run(const Model& model, bool free_axis, const Settings& settings =
 
   Data data(model);
   Eigen::VectorXd q = model.zeroPoints();
+  if (settings.start_ready)
+    for (const auto& [joint, value] : readyPosture())
+      q[model.dofIndex(joint)] = value;
   const int tool_frame = model.frameIndex(kTool);
   forwardKinematics(model, data, q);
   const Eigen::Isometry3d start = data.frame_pose[static_cast<std::size_t>(tool_frame)];
@@ -111,10 +121,18 @@ inline Result run(const Model& model, bool free_axis, const Settings& settings =
     const Eigen::Vector3d circle =
         centre + settings.radius * Eigen::Vector3d(-std::cos(angle), std::sin(angle), 0.0);
     tool.setReference(circle);
-    if (!solver.step(data, q, settings.dt).ok()) {
+    const Eigen::Vector3d displacement_before =
+        box ? Eigen::Vector3d(box->displacement()) : Eigen::Vector3d::Zero();
+    const SolverStatus status = solver.step(data, q, settings.dt);
+    if (!status.ok()) {
       ++result.failed_steps;
       continue;
     }
+    if (status.velocity_clamped) ++result.velocity_clamped_steps;
+    if (box)
+      result.max_command_speed =
+          std::max(result.max_command_speed,
+                   (box->displacement() - displacement_before).norm() / settings.dt);
     forwardKinematics(model, data, q);
     const Eigen::Isometry3d& T = data.frame_pose[static_cast<std::size_t>(tool_frame)];
     const Eigen::Vector3d command = box ? Eigen::Vector3d(circle + box->displacement()) : circle;

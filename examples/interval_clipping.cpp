@@ -20,6 +20,9 @@
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// The figures show single steps of eq. 10-13 in the units of the paper: alpha per step, no cap.
+constexpr double kOneStep = 1.0;
+constexpr double kUncapped = std::numeric_limits<double>::infinity();
 
 /// A task with a plain 2-D position command; the example sets its reference and reads its command.
 class PlanarPointTask : public wbik::VectorTask {
@@ -61,7 +64,8 @@ void boxClipping(const std::string& figure, const Eigen::Vector2d& half,
                  const Eigen::Vector2d& start, const Eigen::Vector2d& step) {
   PlanarPointTask task;
   const double alpha = 1.0;
-  wbik::BoxInterval box(half, alpha);
+  wbik::BoxInterval box(half, alpha, kOneStep);
+  box.setMaxSpeed(kUncapped);  // eq. 10 as drawn in the paper
   box.bind(task);
   task.resetCommand();
   box.apply(-start / alpha);
@@ -92,7 +96,8 @@ void boxPath() {
     PlanarPointTask task;
     task.setReference(Eigen::Vector2d(0.0, -0.3));
     const double inf = std::numeric_limits<double>::infinity();
-    wbik::BoxInterval box(variant == 0 ? Eigen::Vector2d(inf, inf) : half, 0.15);
+    wbik::BoxInterval box(variant == 0 ? Eigen::Vector2d(inf, inf) : half, 0.15, kOneStep);
+    box.setMaxSpeed(kUncapped);
     if (variant == 2) box.setSlowDownBand(0.3);
     box.bind(task);
     task.resetCommand();
@@ -111,7 +116,8 @@ void coneClipping() {
   const double max_angle = 30.0 * kPi / 180.0;
   AxisTask task;
   task.setReferenceAxis(Eigen::Vector3d::UnitZ());
-  wbik::ConeInterval cone(max_angle, 1.0);
+  wbik::ConeInterval cone(max_angle, 1.0, kOneStep);
+  cone.setMaxSpeed(kUncapped);
   cone.bind(task);
   for (int i = 0; i <= 72; ++i) {
     const double t = 2.0 * kPi * i / 72.0;
@@ -160,7 +166,8 @@ void conePath() {
   const char* series[] = {"free", "clipped"};
   const double alpha = 0.06;
   for (int variant = 0; variant < 2; ++variant) {
-    wbik::ConeInterval cone(variant == 0 ? kPi : max_angle, alpha);
+    wbik::ConeInterval cone(variant == 0 ? kPi : max_angle, alpha, kOneStep);
+    cone.setMaxSpeed(kUncapped);
     cone.bind(task);
     // The start: 20 degrees off the reference, toward -x (a rotation about -y).
     task.alignAuxiliaryFrameWith(cone.commandAxis());

@@ -49,8 +49,8 @@ class Settings:
     phi_time_constant: float = 0.12  # of each of the 3 low-pass stages [s]
     phi_max_speed: float = 1.2  # [rad/s]
     null_space_step: float = 2.0  # alpha of eq. 2 [1/s]
-    position_step: float = 0.02  # alpha_pos of eq. 10, per second
-    attitude_step: float = 0.4  # alpha_att of eq. 11, per second
+    position_step: float = 0.02  # rate of eq. 10 [m^2/s]: alpha_pos = rate * dt
+    attitude_step: float = 0.4  # rate of eq. 11 [rad^2/s]: alpha_att = rate * dt
     slow_down_band: float = 0.25  # fraction of each interval in which steps slow down
     relative_height: float = 0.20  # bottle tip above the glass orifice [m]
 
@@ -120,12 +120,12 @@ class Scenario:
         self.glass.set_reference_axis([0.0, 0.0, 1.0])
         self.cone = self.box = None
         if intervals.cone_deg > 0.0:
-            self.cone = wbik.ConeInterval(intervals.cone_deg * DEG,
-                                          settings.attitude_step * settings.dt)
+            self.cone = wbik.ConeInterval(intervals.cone_deg * DEG, settings.attitude_step,
+                                          settings.dt)
             self.tasks.attach_interval(self.glass, self.cone)
         if intervals.xy_mm > 0.0 or intervals.z_mm > 0.0:
             half_sizes = np.array([intervals.xy_mm, intervals.xy_mm, intervals.z_mm]) * 1e-3
-            self.box = wbik.BoxInterval(half_sizes, settings.position_step * settings.dt)
+            self.box = wbik.BoxInterval(half_sizes, settings.position_step, settings.dt)
             self.tasks.attach_interval(self.relative, self.box)
         for interval in (self.cone, self.box):
             if interval is not None:

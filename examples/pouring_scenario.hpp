@@ -93,8 +93,8 @@ struct Settings {
   double phi_time_constant = 0.12;  // of each of the 3 low-pass stages [s]
   double phi_max_speed = 1.2;       // [rad/s]
   double null_space_step = 2.0;     // alpha of eq. 2 [1/s]
-  double position_step = 0.02;      // alpha_pos of eq. 10, per second
-  double attitude_step = 0.4;       // alpha_att of eq. 11, per second
+  double position_step = 0.02;      // rate of eq. 10 [m^2/s]: alpha_pos = rate * dt
+  double attitude_step = 0.4;       // rate of eq. 11 [rad^2/s]: alpha_att = rate * dt
   double slow_down_band = 0.25;     // fraction of each interval in which steps slow down
   double relative_height = 0.20;    // bottle tip above the glass orifice [m]
 };
@@ -134,10 +134,10 @@ class Scenario {
     glass_.setReferenceAxis(Eigen::Vector3d::UnitZ());
     if (intervals.cone_deg > 0.0)
       cone_ = &tasks_.attachInterval<ConeInterval>(glass_, intervals.cone_deg * kDeg,
-                                                   settings.attitude_step * settings.dt);
+                                                   settings.attitude_step, settings.dt);
     if (intervals.xy_mm > 0.0 || intervals.z_mm > 0.0)
       box_ = &tasks_.attachInterval<BoxInterval>(relative_, glass_relative_box(intervals),
-                                                 settings.position_step * settings.dt);
+                                                 settings.position_step, settings.dt);
     if (cone_) cone_->setSlowDownBand(settings.slow_down_band);
     if (box_) box_->setSlowDownBand(settings.slow_down_band);
     forwardKinematics(model_, data_, q_);
@@ -181,6 +181,7 @@ class Scenario {
   const BoxInterval* box() const { return box_; }
   BoxInterval* box() { return box_; }
   const ConeInterval* cone() const { return cone_; }
+  ConeInterval* cone() { return cone_; }
   Solver& solver() { return solver_; }
   TaskSet& tasks() { return tasks_; }
 

@@ -11,12 +11,16 @@
 #include <stdexcept>
 
 #include "support/command_tasks.hpp"
+#include "support/per_step_units.hpp"
 #include "wbik/intervals/box_interval.hpp"
 #include "wbik/model_builder.hpp"
 #include "wbik/task_set.hpp"
 
 using wbik_test::AxisCommandTask;
 using wbik_test::VectorCommandTask;
+
+using wbik_test::kPerStep;
+using wbik_test::kUncapped;
 
 namespace {
 
@@ -59,7 +63,8 @@ void step(VectorCommandTask& task, wbik::Interval& interval, const VectorXd& gra
 TEST(BoxInterval, BindRejectsAxisTasksAndWrongSizes) {
   AxisCommandTask axis;
   VectorCommandTask three(3), two(2);
-  wbik::BoxInterval box(Eigen::Vector3d(0.1, 0.2, 0.3), 0.5);
+  wbik::BoxInterval box(Eigen::Vector3d(0.1, 0.2, 0.3), 0.5, kPerStep);
+  box.setMaxSpeed(kUncapped);
   EXPECT_THROW(box.bind(axis), std::invalid_argument);
   EXPECT_THROW(box.bind(two), std::invalid_argument);
   EXPECT_NO_THROW(box.bind(three));
@@ -68,7 +73,8 @@ TEST(BoxInterval, BindRejectsAxisTasksAndWrongSizes) {
 
 TEST(BoxInterval, ClipsEachAxisOnItsOwnAsInFigure5) {
   VectorCommandTask task(2);
-  wbik::BoxInterval box(Eigen::Vector2d(1.0, 1.0), 1.0);
+  wbik::BoxInterval box(Eigen::Vector2d(1.0, 1.0), 1.0, kPerStep);
+  box.setMaxSpeed(kUncapped);
   box.bind(task);
   // Upper diagram: from (0.5, 0.8) a step of (0.2, 0.5) exceeds only the y limit, so x keeps
   // its full step and y stops at the edge.
@@ -93,7 +99,8 @@ TEST(BoxInterval, RandomStepsStayInsideAndNeverTurnMoreThan90Degrees) {
     task.setReference(uniformVector(rng, n, -2.0, 2.0));
     const VectorXd half = randomHalfSizes(rng, n);
     const double alpha = uniform(rng, 0.01, 2.0);
-    wbik::BoxInterval box(half, alpha);
+    wbik::BoxInterval box(half, alpha, kPerStep);
+    box.setMaxSpeed(kUncapped);
     box.bind(task);
     for (int k = 0; k < 40; ++k) {
       const VectorXd gradient =
@@ -125,7 +132,8 @@ TEST(BoxInterval, AsymmetricLimitsHoldOnEveryAxis) {
     const VectorXd lower = -uniformVector(rng, n, 0.0, 0.5),
                    upper = uniformVector(rng, n, 0.0, 2.0);
     VectorCommandTask task(n);
-    wbik::BoxInterval box(lower, upper, uniform(rng, 0.1, 3.0));
+    wbik::BoxInterval box(lower, upper, uniform(rng, 0.1, 3.0), kPerStep);
+    box.setMaxSpeed(kUncapped);
     box.bind(task);
     for (int k = 0; k < 30; ++k) {
       const VectorXd before = box.displacement();
@@ -140,7 +148,8 @@ TEST(BoxInterval, AsymmetricLimitsHoldOnEveryAxis) {
 TEST(BoxInterval, ZeroSizeGivesTheReferenceBitForBit) {
   std::mt19937 rng(7);
   VectorCommandTask with(4), without(4);
-  wbik::BoxInterval box(VectorXd::Zero(4), 1.5);
+  wbik::BoxInterval box(VectorXd::Zero(4), 1.5, kPerStep);
+  box.setMaxSpeed(kUncapped);
   box.bind(with);
   for (int k = 0; k < 500; ++k) {
     VectorXd reference = uniformVector(rng, 4, -3.0, 3.0);
@@ -157,13 +166,15 @@ TEST(BoxInterval, ZeroSizeGivesTheReferenceBitForBit) {
 TEST(BoxInterval, ZeroExtentAxesGiveAPlaneAndALine) {
   std::mt19937 rng(8);
   VectorCommandTask task(3);
-  wbik::BoxInterval plane(Eigen::Vector3d(0.5, 0.5, 0.0), 0.3);
+  wbik::BoxInterval plane(Eigen::Vector3d(0.5, 0.5, 0.0), 0.3, kPerStep);
+  plane.setMaxSpeed(kUncapped);
   plane.bind(task);
   for (int k = 0; k < 200; ++k)
     step(task, plane, uniformVector(rng, 3, -1.0, 1.0));
   EXPECT_EQ(plane.displacement()[2], 0.0);
   EXPECT_GT(plane.displacement().head<2>().norm(), 0.0);
-  wbik::BoxInterval line(Eigen::Vector3d(0.0, 0.5, 0.0), 0.3);
+  wbik::BoxInterval line(Eigen::Vector3d(0.0, 0.5, 0.0), 0.3, kPerStep);
+  line.setMaxSpeed(kUncapped);
   line.bind(task);
   for (int k = 0; k < 200; ++k)
     step(task, line, uniformVector(rng, 3, -1.0, 1.0));
@@ -176,7 +187,8 @@ TEST(BoxInterval, ResizingMidMotionIsInsideAfterOneApply) {
   std::mt19937 rng(11);
   for (int trial = 0; trial < 200; ++trial) {
     VectorCommandTask task(3);
-    wbik::BoxInterval box(Eigen::Vector3d::Constant(1.0), 0.5);
+    wbik::BoxInterval box(Eigen::Vector3d::Constant(1.0), 0.5, kPerStep);
+    box.setMaxSpeed(kUncapped);
     box.bind(task);
     const VectorXd push = uniformVector(rng, 3, -1.0, 1.0);
     for (int k = 0; k < 20; ++k)
@@ -206,7 +218,8 @@ TEST(BoxInterval, AMovingReferenceDragsTheBox) {
   std::mt19937 rng(12);
   VectorCommandTask task(3);
   const Eigen::Vector3d half(0.1, 0.2, 0.05);
-  wbik::BoxInterval box(half, 0.02);
+  wbik::BoxInterval box(half, 0.02, kPerStep);
+  box.setMaxSpeed(kUncapped);
   box.bind(task);
   const Eigen::Vector3d push(1.0, -1.0, 0.5);
   for (int k = 0; k < 300; ++k) {
@@ -228,7 +241,8 @@ TEST(BoxInterval, AMovingReferenceDragsTheBox) {
 TEST(BoxInterval, InvalidSettingsThrowAndKeepThePreviousBox) {
   VectorCommandTask task(2);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  wbik::BoxInterval box(Eigen::Vector2d(0.3, 0.4), 0.5);
+  wbik::BoxInterval box(Eigen::Vector2d(0.3, 0.4), 0.5, kPerStep);
+  box.setMaxSpeed(kUncapped);
   box.bind(task);
   EXPECT_THROW(box.setHalfSizes(Eigen::Vector2d(-0.1, 0.4)), std::invalid_argument);
   EXPECT_THROW(box.setHalfSizes(Eigen::Vector2d(nan, 0.4)), std::invalid_argument);
@@ -241,18 +255,18 @@ TEST(BoxInterval, InvalidSettingsThrowAndKeepThePreviousBox) {
                std::invalid_argument);
   EXPECT_EQ(box.upperLimits(), Eigen::Vector2d(0.3, 0.4));
   EXPECT_EQ(box.lowerLimits(), Eigen::Vector2d(-0.3, -0.4));
-  EXPECT_THROW(box.setStepWidth(-1.0), std::invalid_argument);
-  EXPECT_THROW(box.setStepWidth(nan), std::invalid_argument);
-  EXPECT_THROW(box.setStepWidth(std::numeric_limits<double>::infinity()), std::invalid_argument);
+  EXPECT_THROW(box.setRate(-1.0), std::invalid_argument);
+  EXPECT_THROW(box.setRate(nan), std::invalid_argument);
+  EXPECT_THROW(box.setRate(std::numeric_limits<double>::infinity()), std::invalid_argument);
   EXPECT_EQ(box.stepWidth(), 0.5);
-  EXPECT_THROW(box.setMaxStep(0.0), std::invalid_argument);
-  EXPECT_THROW(box.setMaxStep(nan), std::invalid_argument);
+  EXPECT_THROW(box.setMaxSpeed(0.0), std::invalid_argument);
+  EXPECT_THROW(box.setMaxSpeed(nan), std::invalid_argument);
   EXPECT_EQ(box.maxStep(), std::numeric_limits<double>::infinity());
   EXPECT_THROW(box.setSlowDownBand(1.5), std::invalid_argument);
   EXPECT_THROW(box.setSlowDownBand(-0.1), std::invalid_argument);
   EXPECT_EQ(box.slowDownBand(), 0.0);
-  EXPECT_THROW(wbik::BoxInterval(Eigen::Vector2d(-1.0, 1.0), 0.1), std::invalid_argument);
-  EXPECT_THROW(wbik::BoxInterval(Eigen::Vector2d(1.0, 1.0), -0.1), std::invalid_argument);
+  EXPECT_THROW(wbik::BoxInterval(Eigen::Vector2d(-1.0, 1.0), 0.1, kPerStep), std::invalid_argument);
+  EXPECT_THROW(wbik::BoxInterval(Eigen::Vector2d(1.0, 1.0), -0.1, kPerStep), std::invalid_argument);
   // The box still works as before.
   step(task, box, Eigen::Vector2d(-10.0, 10.0));
   EXPECT_EQ(box.displacement(), Eigen::Vector2d(0.3, -0.4));
@@ -261,7 +275,8 @@ TEST(BoxInterval, InvalidSettingsThrowAndKeepThePreviousBox) {
 TEST(BoxInterval, InfiniteHalfSizeLeavesAnAxisFree) {
   VectorCommandTask task(2);
   const double inf = std::numeric_limits<double>::infinity();
-  wbik::BoxInterval box(Eigen::Vector2d(inf, 0.1), 1.0);
+  wbik::BoxInterval box(Eigen::Vector2d(inf, 0.1), 1.0, kPerStep);
+  box.setMaxSpeed(kUncapped);
   box.setSlowDownBand(0.5);
   box.bind(task);
   for (int k = 0; k < 10; ++k)
@@ -274,8 +289,9 @@ TEST(BoxInterval, InfiniteHalfSizeLeavesAnAxisFree) {
 TEST(BoxInterval, MaxStepCapsEachStepAndKeepsItsDirection) {
   std::mt19937 rng(13);
   VectorCommandTask task(3);
-  wbik::BoxInterval box(Eigen::Vector3d::Constant(10.0), 1.0);
-  box.setMaxStep(0.05);
+  wbik::BoxInterval box(Eigen::Vector3d::Constant(10.0), 1.0, kPerStep);
+  box.setMaxSpeed(kUncapped);
+  box.setMaxSpeed(0.05);
   box.bind(task);
   for (int k = 0; k < 300; ++k) {
     const VectorXd gradient = uniformVector(rng, 3, -1.0, 1.0);
@@ -290,7 +306,8 @@ TEST(BoxInterval, MaxStepCapsEachStepAndKeepsItsDirection) {
 TEST(BoxInterval, SlowDownBandStopsTheStepSmoothlyAtTheBoundary) {
   VectorCommandTask task(2);
   const double half = 1.0, band = 0.2, alpha = 0.05;
-  wbik::BoxInterval box(Eigen::Vector2d(half, half), alpha);
+  wbik::BoxInterval box(Eigen::Vector2d(half, half), alpha, kPerStep);
+  box.setMaxSpeed(kUncapped);
   box.setSlowDownBand(band);
   box.bind(task);
   double previous_step = alpha;
@@ -322,7 +339,8 @@ TEST(BoxInterval, SlowDownBandOfAnAsymmetricBoxUsesTheExtentOfEachSide) {
   VectorCommandTask task(2);
   const Eigen::Vector2d lower(-1.0, -0.25), upper(0.25, 1.0);
   const double band = 0.2, alpha = 0.05;
-  wbik::BoxInterval box(lower, upper, alpha);
+  wbik::BoxInterval box(lower, upper, alpha, kPerStep);
+  box.setMaxSpeed(kUncapped);
   box.setSlowDownBand(band);
   box.bind(task);
   for (int k = 0; k < 400; ++k) {
@@ -352,7 +370,8 @@ TEST(BoxInterval, QuadraticCostDecreasesAlongClippedSteps) {
     VectorCommandTask task(n);
     task.setReference(uniformVector(rng, n, -1.0, 1.0));
     task.resetCommand();
-    wbik::BoxInterval box(half, 0.9 / lambda_max);
+    wbik::BoxInterval box(half, 0.9 / lambda_max, kPerStep);
+    box.setMaxSpeed(kUncapped);
     box.bind(task);
     auto cost = [&](const VectorXd& x) { return 0.5 * (x - center).dot(Q * (x - center)); };
     double h = cost(task.reference());
@@ -379,7 +398,8 @@ TEST(BoxInterval, QuadraticCostDecreasesAlongClippedSteps) {
 
 TEST(BoxInterval, UsesOnlyTheCommandRowsAndIgnoresNonFiniteGradients) {
   VectorCommandTask task(2, 4);  // two extra rows after the command
-  wbik::BoxInterval box(Eigen::Vector2d(1.0, 1.0), 0.5);
+  wbik::BoxInterval box(Eigen::Vector2d(1.0, 1.0), 0.5, kPerStep);
+  box.setMaxSpeed(kUncapped);
   box.bind(task);
   step(task, box, Eigen::Vector4d(0.2, -0.4, 100.0, -100.0));
   EXPECT_EQ(box.displacement(), Eigen::Vector2d(-0.1, 0.2));
@@ -392,7 +412,8 @@ TEST(BoxInterval, UsesOnlyTheCommandRowsAndIgnoresNonFiniteGradients) {
 TEST(BoxInterval, ResetReturnsToTheReference) {
   VectorCommandTask task(2);
   task.setReference(Eigen::Vector2d(1.0, -2.0));
-  wbik::BoxInterval box(Eigen::Vector2d(1.0, 1.0), 0.5);
+  wbik::BoxInterval box(Eigen::Vector2d(1.0, 1.0), 0.5, kPerStep);
+  box.setMaxSpeed(kUncapped);
   box.reset();  // unbound: nothing to do, no throw
   box.bind(task);
   step(task, box, Eigen::Vector2d(1.0, 1.0));
@@ -403,7 +424,8 @@ TEST(BoxInterval, ResetReturnsToTheReference) {
 }
 
 TEST(BoxInterval, UnboundApplyDoesNothing) {
-  wbik::BoxInterval box(Eigen::Vector2d(1.0, 1.0), 0.5);
+  wbik::BoxInterval box(Eigen::Vector2d(1.0, 1.0), 0.5, kPerStep);
+  box.setMaxSpeed(kUncapped);
   box.apply(Eigen::Vector2d(1.0, 1.0));
   EXPECT_EQ(box.displacement().size(), 0);
 }
@@ -413,9 +435,11 @@ TEST(BoxInterval, AttachesToATaskInATaskSet) {
   auto& first = set.add<VectorCommandTask>(2);
   auto& second = set.add<VectorCommandTask>(3);
   second.setReference(Eigen::Vector3d(1.0, 2.0, 3.0));
-  auto& box = set.attachInterval<wbik::BoxInterval>(second, Eigen::Vector3d(0.1, 0.1, 0.0), 0.5);
-  EXPECT_THROW(set.attachInterval<wbik::BoxInterval>(first, Eigen::Vector3d(0.1, 0.1, 0.1), 0.5),
-               std::invalid_argument);
+  auto& box =
+      set.attachInterval<wbik::BoxInterval>(second, Eigen::Vector3d(0.1, 0.1, 0.0), 0.5, kPerStep);
+  EXPECT_THROW(
+      set.attachInterval<wbik::BoxInterval>(first, Eigen::Vector3d(0.1, 0.1, 0.1), 0.5, kPerStep),
+      std::invalid_argument);
   // A one-joint model: the dummy tasks read neither model nor data, TaskSet::update() needs them.
   wbik::ModelBuilder builder;
   builder.addLink({"base"}).addLink({"link"});

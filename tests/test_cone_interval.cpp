@@ -12,10 +12,14 @@
 #include <stdexcept>
 
 #include "support/command_tasks.hpp"
+#include "support/per_step_units.hpp"
 #include "wbik/intervals/cone_interval.hpp"
 
 using wbik_test::AxisCommandTask;
 using wbik_test::VectorCommandTask;
+
+using wbik_test::kPerStep;
+using wbik_test::kUncapped;
 
 namespace {
 
@@ -71,7 +75,8 @@ TEST(ConeInterval, BindsOnlyToAxisTasks) {
   VectorCommandTask vector(2);
   AxisCommandTask axis;
   axis.setReferenceAxis(Vector3d(1.0, 1.0, 0.0));
-  wbik::ConeInterval cone(0.3, 1.0);
+  wbik::ConeInterval cone(0.3, 1.0, kPerStep);
+  cone.setMaxSpeed(kUncapped);
   EXPECT_THROW(cone.bind(vector), std::invalid_argument);
   EXPECT_NO_THROW(cone.bind(axis));
   EXPECT_EQ(cone.commandAxis(), axis.referenceAxis());
@@ -87,7 +92,8 @@ TEST(ConeInterval, RandomStepsStayInsideStayUnitAndNeverTurnMoreThan90Degrees) {
     const double alpha = uniform(rng, 0.05, 1.0);
     AxisCommandTask task;
     task.setReferenceAxis(randomUnit(rng));
-    wbik::ConeInterval cone(max_angle, alpha);
+    wbik::ConeInterval cone(max_angle, alpha, kPerStep);
+    cone.setMaxSpeed(kUncapped);
     cone.bind(task);
     for (int k = 0; k < 40; ++k) {
       const Eigen::Matrix3d aux = randomRotation(rng);
@@ -133,7 +139,8 @@ TEST(ConeInterval, SmallStepsFollowEquation11ToFirstOrder) {
     task.setReferenceAxis(randomUnit(rng));
     const Eigen::Matrix3d aux = randomRotation(rng);
     task.setAuxiliaryRotation(aux);
-    wbik::ConeInterval cone(kPi, 1e-4);
+    wbik::ConeInterval cone(kPi, 1e-4, kPerStep);
+    cone.setMaxSpeed(kUncapped);
     cone.bind(task);
     const Vector2d gradient = randomVector2(rng);
     const Vector3d before = cone.commandAxis();
@@ -148,7 +155,8 @@ TEST(ConeInterval, SmallStepsFollowEquation11ToFirstOrder) {
 TEST(ConeInterval, ZeroAngleGivesTheReferenceBitForBit) {
   std::mt19937 rng(67);
   AxisCommandTask task;
-  wbik::ConeInterval cone(0.0, 2.0);
+  wbik::ConeInterval cone(0.0, 2.0, kPerStep);
+  cone.setMaxSpeed(kUncapped);
   cone.bind(task);
   for (int k = 0; k < 300; ++k) {
     Vector3d reference = randomUnit(rng);
@@ -166,7 +174,8 @@ TEST(ConeInterval, AMovingReferenceDragsTheCommandByTheMinimalRotation) {
   AxisCommandTask task;
   task.setReferenceAxis(Vector3d::UnitZ());
   task.setAuxiliaryRotation(auxiliaryAround(Vector3d::UnitZ(), rng));
-  wbik::ConeInterval cone(0.4, 0.1);
+  wbik::ConeInterval cone(0.4, 0.1, kPerStep);
+  cone.setMaxSpeed(kUncapped);
   cone.bind(task);
   for (int k = 0; k < 10; ++k)
     step(task, cone, Vector2d(1.0, 0.3));
@@ -191,7 +200,8 @@ TEST(ConeInterval, AMovingReferenceDragsTheCommandByTheMinimalRotation) {
 TEST(ConeInterval, AnUndisplacedCommandStaysExactlyOnAMovingReference) {
   std::mt19937 rng(73);
   AxisCommandTask task;
-  wbik::ConeInterval cone(0.5, 1.0);
+  wbik::ConeInterval cone(0.5, 1.0, kPerStep);
+  cone.setMaxSpeed(kUncapped);
   cone.bind(task);
   for (int k = 0; k < 200; ++k) {
     task.setReferenceAxis(randomUnit(rng));
@@ -209,7 +219,8 @@ TEST(ConeInterval, AntiparallelCommandStaysFiniteAndInside) {
     const Eigen::Matrix3d aux = auxiliaryAround(reference, rng);
     task.setAuxiliaryRotation(aux);
     // A step of exactly pi turns the command onto -a_ref; with the whole sphere allowed it stays.
-    wbik::ConeInterval cone(kPi, 1.0);
+    wbik::ConeInterval cone(kPi, 1.0, kPerStep);
+    cone.setMaxSpeed(kUncapped);
     cone.bind(task);
     step(task, cone, Vector2d(kPi, 0.0));
     ASSERT_NEAR(angle(reference, cone.commandAxis()), kPi, 1e-12);
@@ -240,7 +251,8 @@ TEST(ConeInterval, AStepOntoTheAntipodeIsClippedTowardTheMotion) {
     const Eigen::Matrix3d aux = auxiliaryAround(reference, rng);
     task.setAuxiliaryRotation(aux);
     const double max_angle = uniform(rng, 0.01, 3.0);
-    wbik::ConeInterval cone(max_angle, 1.0);
+    wbik::ConeInterval cone(max_angle, 1.0, kPerStep);
+    cone.setMaxSpeed(kUncapped);
     cone.bind(task);
     const Vector2d gradient = Vector2d(std::cos(trial), std::sin(trial)) * kPi;
     const Vector3d motion = unclippedStep(aux, gradient, 1.0, reference);
@@ -257,7 +269,8 @@ TEST(ConeInterval, ResizingMidMotionIsInsideAfterOneApply) {
     AxisCommandTask task;
     task.setReferenceAxis(randomUnit(rng));
     task.setAuxiliaryRotation(randomRotation(rng));
-    wbik::ConeInterval cone(2.5, 0.3);
+    wbik::ConeInterval cone(2.5, 0.3, kPerStep);
+    cone.setMaxSpeed(kUncapped);
     cone.bind(task);
     const Vector2d push = randomVector2(rng);
     for (int k = 0; k < 30; ++k)
@@ -280,17 +293,18 @@ TEST(ConeInterval, ResizingMidMotionIsInsideAfterOneApply) {
 
 TEST(ConeInterval, InvalidSettingsThrowAndKeepThePreviousCone) {
   AxisCommandTask task;
-  wbik::ConeInterval cone(0.3, 0.5);
+  wbik::ConeInterval cone(0.3, 0.5, kPerStep);
+  cone.setMaxSpeed(kUncapped);
   cone.bind(task);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(cone.setMaxAngle(-0.1), std::invalid_argument);
   EXPECT_THROW(cone.setMaxAngle(kPi + 1e-9), std::invalid_argument);
   EXPECT_THROW(cone.setMaxAngle(nan), std::invalid_argument);
   EXPECT_EQ(cone.maxAngle(), 0.3);
-  EXPECT_THROW(cone.setStepWidth(-0.5), std::invalid_argument);
+  EXPECT_THROW(cone.setRate(-0.5), std::invalid_argument);
   EXPECT_EQ(cone.stepWidth(), 0.5);
-  EXPECT_THROW(wbik::ConeInterval(4.0, 0.1), std::invalid_argument);
-  EXPECT_THROW(wbik::ConeInterval(0.1, nan), std::invalid_argument);
+  EXPECT_THROW(wbik::ConeInterval(4.0, 0.1, kPerStep), std::invalid_argument);
+  EXPECT_THROW(wbik::ConeInterval(0.1, nan, kPerStep), std::invalid_argument);
   EXPECT_NO_THROW(cone.setMaxAngle(kPi));
 }
 
@@ -305,7 +319,8 @@ TEST(ConeInterval, QuadraticCostDecreasesAndEndsAtTheNearestRimPoint) {
     task.setReferenceAxis(reference);
     const Vector3d c = randomUnit(rng) * uniform(rng, 0.5, 2.0);
     const double max_angle = uniform(rng, 0.05, 3.1);
-    wbik::ConeInterval cone(max_angle, 0.5 / (1.0 + c.norm()));
+    wbik::ConeInterval cone(max_angle, 0.5 / (1.0 + c.norm()), kPerStep);
+    cone.setMaxSpeed(kUncapped);
     cone.bind(task);
     auto cost = [&](const Vector3d& a) { return 0.5 * (a - c).squaredNorm(); };
     double h = cost(task.referenceAxis());
@@ -334,8 +349,9 @@ TEST(ConeInterval, MaxStepAndSlowDownBandShapeTheRotation) {
   task.setReferenceAxis(Vector3d::UnitZ());
   task.setAuxiliaryRotation(Eigen::Matrix3d::Identity());
   const double max_angle = 0.6, band = 0.5, alpha = 0.1;
-  wbik::ConeInterval cone(max_angle, alpha);
-  cone.setMaxStep(0.05);
+  wbik::ConeInterval cone(max_angle, alpha, kPerStep);
+  cone.setMaxSpeed(kUncapped);
+  cone.setMaxSpeed(0.05);
   cone.setSlowDownBand(band);
   cone.bind(task);
   // A constant gradient about aux y turns the axis toward +x, away from the reference.
@@ -364,7 +380,8 @@ TEST(ConeInterval, MaxStepAndSlowDownBandShapeTheRotation) {
 TEST(ConeInterval, ResetAndNonFiniteGradients) {
   AxisCommandTask task;
   task.setReferenceAxis(Vector3d(0.0, 1.0, 1.0));
-  wbik::ConeInterval cone(1.0, 0.2);
+  wbik::ConeInterval cone(1.0, 0.2, kPerStep);
+  cone.setMaxSpeed(kUncapped);
   cone.reset();  // unbound: nothing to do
   cone.apply(Vector2d(1.0, 1.0));
   cone.bind(task);

@@ -10,10 +10,14 @@
 #include <stdexcept>
 
 #include "support/command_tasks.hpp"
+#include "support/per_step_units.hpp"
 #include "wbik/intervals/ellipsoid_interval.hpp"
 
 using wbik_test::AxisCommandTask;
 using wbik_test::VectorCommandTask;
+
+using wbik_test::kPerStep;
+using wbik_test::kUncapped;
 
 namespace {
 
@@ -51,9 +55,9 @@ void step(VectorCommandTask& task, wbik::Interval& interval, const VectorXd& gra
 void moveTo(VectorCommandTask& task, wbik::EllipsoidInterval& interval, const VectorXd& target) {
   const double alpha = interval.stepWidth();
   interval.reset();
-  interval.setStepWidth(1.0);
+  interval.setRate(1.0);
   step(task, interval, -target);
-  interval.setStepWidth(alpha);
+  interval.setRate(alpha);
 }
 
 TEST(EllipsoidInterval, ProjectionIsTheNearestPointOfTheEllipsoid) {
@@ -63,7 +67,8 @@ TEST(EllipsoidInterval, ProjectionIsTheNearestPointOfTheEllipsoid) {
     VectorXd radii = uniformVector(rng, n, 0.05, 2.0);
     if (trial % 9 == 0) radii[trial % n] = 0.0;
     VectorCommandTask task(n);
-    wbik::EllipsoidInterval interval(radii, 1.0);
+    wbik::EllipsoidInterval interval(radii, 1.0, kPerStep);
+    interval.setMaxSpeed(kUncapped);
     interval.bind(task);
     const VectorXd y = uniformVector(rng, n, -3.0, 3.0) * std::pow(10.0, uniform(rng, -1, 2));
     moveTo(task, interval, y);
@@ -98,7 +103,8 @@ TEST(EllipsoidInterval, ProjectionIsTheNearestPointOfTheEllipsoid) {
 
 TEST(EllipsoidInterval, ASphereProjectsRadially) {
   VectorCommandTask task(3);
-  wbik::EllipsoidInterval sphere(VectorXd::Constant(3, 0.5), 1.0);
+  wbik::EllipsoidInterval sphere(VectorXd::Constant(3, 0.5), 1.0, kPerStep);
+  sphere.setMaxSpeed(kUncapped);
   sphere.bind(task);
   const Eigen::Vector3d y(3.0, -4.0, 12.0);  // |y| = 13
   moveTo(task, sphere, y);
@@ -114,7 +120,8 @@ TEST(EllipsoidInterval, RandomStepsStayInsideAndNeverTurnMoreThan90Degrees) {
     const double alpha = uniform(rng, 0.05, 2.0);
     VectorCommandTask task(n);
     task.setReference(uniformVector(rng, n, -1.0, 1.0));
-    wbik::EllipsoidInterval interval(radii, alpha);
+    wbik::EllipsoidInterval interval(radii, alpha, kPerStep);
+    interval.setMaxSpeed(kUncapped);
     interval.bind(task);
     for (int k = 0; k < 40; ++k) {
       const VectorXd gradient = uniformVector(rng, n, -1.0, 1.0);
@@ -133,7 +140,8 @@ TEST(EllipsoidInterval, RandomStepsStayInsideAndNeverTurnMoreThan90Degrees) {
 TEST(EllipsoidInterval, ZeroRadiiGiveTheReferenceBitForBit) {
   std::mt19937 rng(43);
   VectorCommandTask with(3), without(3);
-  wbik::EllipsoidInterval interval(VectorXd::Zero(3), 0.7);
+  wbik::EllipsoidInterval interval(VectorXd::Zero(3), 0.7, kPerStep);
+  interval.setMaxSpeed(kUncapped);
   interval.bind(with);
   for (int k = 0; k < 300; ++k) {
     VectorXd reference = uniformVector(rng, 3, -2.0, 2.0);
@@ -150,7 +158,8 @@ TEST(EllipsoidInterval, ResizingMidMotionIsInsideAfterOneApply) {
   std::mt19937 rng(47);
   for (int trial = 0; trial < 200; ++trial) {
     VectorCommandTask task(3);
-    wbik::EllipsoidInterval interval(Eigen::Vector3d(1.0, 2.0, 0.5), 0.3);
+    wbik::EllipsoidInterval interval(Eigen::Vector3d(1.0, 2.0, 0.5), 0.3, kPerStep);
+    interval.setMaxSpeed(kUncapped);
     interval.bind(task);
     const VectorXd push = uniformVector(rng, 3, -1.0, 1.0);
     for (int k = 0; k < 30; ++k)
@@ -171,7 +180,8 @@ TEST(EllipsoidInterval, ResizingMidMotionIsInsideAfterOneApply) {
 
 TEST(EllipsoidInterval, InvalidRadiiThrowAndKeepThePreviousEllipsoid) {
   VectorCommandTask task(2);
-  wbik::EllipsoidInterval interval(Eigen::Vector2d(0.2, 0.3), 0.5);
+  wbik::EllipsoidInterval interval(Eigen::Vector2d(0.2, 0.3), 0.5, kPerStep);
+  interval.setMaxSpeed(kUncapped);
   interval.bind(task);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
@@ -181,7 +191,8 @@ TEST(EllipsoidInterval, InvalidRadiiThrowAndKeepThePreviousEllipsoid) {
   EXPECT_THROW(interval.setRadii(Eigen::Vector3d(0.1, 0.1, 0.1)), std::invalid_argument);
   EXPECT_EQ(interval.radii(), Eigen::Vector2d(0.2, 0.3));
   VectorCommandTask three(3);
-  wbik::EllipsoidInterval other(Eigen::Vector2d(0.2, 0.3), 0.5);
+  wbik::EllipsoidInterval other(Eigen::Vector2d(0.2, 0.3), 0.5, kPerStep);
+  other.setMaxSpeed(kUncapped);
   EXPECT_THROW(other.bind(three), std::invalid_argument);
 }
 
@@ -196,7 +207,8 @@ TEST(EllipsoidInterval, QuadraticCostDecreasesAlongProjectedSteps) {
     const VectorXd center = uniformVector(rng, n, -2.0, 2.0);
     VectorCommandTask task(n);
     task.resetCommand();
-    wbik::EllipsoidInterval interval(uniformVector(rng, n, 0.05, 1.0), 1.5 / lambda_max);
+    wbik::EllipsoidInterval interval(uniformVector(rng, n, 0.05, 1.0), 1.5 / lambda_max, kPerStep);
+    interval.setMaxSpeed(kUncapped);
     interval.bind(task);
     auto cost = [&](const VectorXd& x) { return 0.5 * (x - center).dot(Q * (x - center)); };
     double h = cost(task.command());
@@ -211,9 +223,10 @@ TEST(EllipsoidInterval, QuadraticCostDecreasesAlongProjectedSteps) {
 
 TEST(EllipsoidInterval, SlowDownBandAndMaxStep) {
   VectorCommandTask task(2);
-  wbik::EllipsoidInterval interval(Eigen::Vector2d(1.0, 2.0), 0.1);
+  wbik::EllipsoidInterval interval(Eigen::Vector2d(1.0, 2.0), 0.1, kPerStep);
+  interval.setMaxSpeed(kUncapped);
   interval.setSlowDownBand(0.25);
-  interval.setMaxStep(0.04);
+  interval.setMaxSpeed(0.04);
   interval.bind(task);
   double previous = 0.04;
   for (int k = 0; k < 300; ++k) {

@@ -11,6 +11,7 @@
 #include "pouring_scenario.hpp"
 #include "support/arm_model.hpp"
 #include "support/command_tasks.hpp"
+#include "support/per_step_units.hpp"
 #include "support/test_support.hpp"
 #include "wbik/errors.hpp"
 #include "wbik/intervals/box_interval.hpp"
@@ -21,6 +22,9 @@
 #include "wbik/solver.hpp"
 #include "wbik/tasks/attitude_2d_task.hpp"
 #include "wbik/tasks/position_task.hpp"
+
+using wbik_test::kPerStep;
+using wbik_test::kUncapped;
 
 namespace {
 
@@ -219,7 +223,8 @@ TEST(HostileApi, TaskSetIndicesAreChecked) {
 TEST(HostileApi, IntervalsGivenAGradientOfTheWrongSizeMoveNothing) {
   TaskSet tasks;
   auto& vector = tasks.add<wbik_test::VectorCommandTask>(3);
-  auto& box = tasks.attachInterval<wbik::BoxInterval>(vector, Eigen::Vector3d::Constant(1.0), 1.0);
+  auto& box = tasks.attachInterval<wbik::BoxInterval>(vector, Eigen::Vector3d::Constant(1.0), 1.0,
+                                                      kPerStep);
   vector.resetCommand();
   box.apply(Eigen::VectorXd::Ones(1));  // used to read past the end
   box.apply(Eigen::VectorXd());
@@ -228,7 +233,7 @@ TEST(HostileApi, IntervalsGivenAGradientOfTheWrongSizeMoveNothing) {
   EXPECT_FALSE(box.displacement().isZero(0.0));
 
   auto& axis = tasks.add<wbik_test::AxisCommandTask>();
-  auto& cone = tasks.attachInterval<wbik::ConeInterval>(axis, 0.5, 1.0);
+  auto& cone = tasks.attachInterval<wbik::ConeInterval>(axis, 0.5, 1.0, kPerStep);
   cone.apply(Eigen::VectorXd::Ones(1));
   EXPECT_EQ(cone.commandAxis(), Eigen::Vector3d::UnitZ());
 }

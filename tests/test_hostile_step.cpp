@@ -184,7 +184,8 @@ struct ArmSetup {
   explicit ArmSetup(const wbik::Model& m)
       : model(m),
         tip(tasks.add<FaultyPositionTask>(m, "tip")),
-        box(tasks.attachInterval<wbik::BoxInterval>(tip, Eigen::Vector3d::Constant(0.05), 0.02)),
+        box(tasks.attachInterval<wbik::BoxInterval>(tip, Eigen::Vector3d::Constant(0.05), 2.0,
+                                                    0.01)),
         cost(m),
         solver(m, tasks, &cost),
         data(m),

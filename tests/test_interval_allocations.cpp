@@ -12,6 +12,7 @@
 
 #include "support/allocation_counter.hpp"
 #include "support/command_tasks.hpp"
+#include "support/per_step_units.hpp"
 #include "wbik/intervals/box_interval.hpp"
 #include "wbik/intervals/cone_interval.hpp"
 #include "wbik/intervals/ellipsoid_interval.hpp"
@@ -19,6 +20,9 @@
 
 using wbik_test::AxisCommandTask;
 using wbik_test::VectorCommandTask;
+
+using wbik_test::kPerStep;
+using wbik_test::kUncapped;
 
 namespace {
 
@@ -56,9 +60,10 @@ long allocationsOfARun(Task& task, Interval& interval,
 
 TEST(IntervalAllocations, BoxIntervalStepsDoNotAllocate) {
   VectorCommandTask task(6);
-  wbik::BoxInterval box(Eigen::Matrix<double, 6, 1>::Constant(0.3), 0.7);
+  wbik::BoxInterval box(Eigen::Matrix<double, 6, 1>::Constant(0.3), 0.7, kPerStep);
+  box.setMaxSpeed(kUncapped);
   box.setSlowDownBand(0.1);
-  box.setMaxStep(0.2);
+  box.setMaxSpeed(0.2);
   box.bind(task);
   const Eigen::Matrix<double, 6, 1> smaller = Eigen::Matrix<double, 6, 1>::Constant(0.1);
   Eigen::Matrix<double, 6, 1> reference;
@@ -73,7 +78,8 @@ TEST(IntervalAllocations, BoxIntervalStepsDoNotAllocate) {
 
 TEST(IntervalAllocations, ScalarIntervalStepsDoNotAllocate) {
   VectorCommandTask task(1);
-  wbik::ScalarInterval interval(-0.2, 0.5, 0.4);
+  wbik::ScalarInterval interval(-0.2, 0.5, 0.4, kPerStep);
+  interval.setMaxSpeed(kUncapped);
   interval.setSlowDownBand(0.3);
   interval.bind(task);
   EXPECT_EQ(allocationsOfARun(
@@ -87,9 +93,10 @@ TEST(IntervalAllocations, ScalarIntervalStepsDoNotAllocate) {
 
 TEST(IntervalAllocations, EllipsoidIntervalStepsDoNotAllocate) {
   VectorCommandTask task(4);
-  wbik::EllipsoidInterval interval(Eigen::Vector4d(0.3, 0.1, 0.0, 0.5), 0.9);
+  wbik::EllipsoidInterval interval(Eigen::Vector4d(0.3, 0.1, 0.0, 0.5), 0.9, kPerStep);
+  interval.setMaxSpeed(kUncapped);
   interval.setSlowDownBand(0.2);
-  interval.setMaxStep(0.3);
+  interval.setMaxSpeed(0.3);
   interval.bind(task);
   EXPECT_EQ(allocationsOfARun(
                 task, interval, randomGradients(4, 500, 3),
@@ -103,9 +110,10 @@ TEST(IntervalAllocations, EllipsoidIntervalStepsDoNotAllocate) {
 
 TEST(IntervalAllocations, ConeIntervalStepsDoNotAllocate) {
   AxisCommandTask task;
-  wbik::ConeInterval cone(0.8, 1.5);
+  wbik::ConeInterval cone(0.8, 1.5, kPerStep);
+  cone.setMaxSpeed(kUncapped);
   cone.setSlowDownBand(0.2);
-  cone.setMaxStep(0.5);
+  cone.setMaxSpeed(0.5);
   cone.bind(task);
   task.setAuxiliaryRotation(
       Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, 2.0, 3.0).normalized()).toRotationMatrix());

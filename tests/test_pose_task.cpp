@@ -269,7 +269,7 @@ TEST(PoseTask, BoxIntervalDisplacesThePositionPart) {
   auto& task = tasks.add<PoseTask>(model, "l_tip", Eigen::Vector3d::Zero(), "", Axes(),
                                    Axes{Axis::X, Axis::Y});
   EXPECT_NO_THROW(
-      tasks.attachInterval<wbik::BoxInterval>(task, Eigen::Vector3d(0.01, 0.02, 0.0), 0.1));
+      tasks.attachInterval<wbik::BoxInterval>(task, Eigen::Vector3d(0.01, 0.02, 0.0), 0.1, 1e-3));
 }
 
 TEST(PoseTask, BadArgumentsAreRejected) {

@@ -387,9 +387,9 @@ TEST(Pouring, ZeroSizeIntervalsReproduceTheNoIntervalRunBitForBit) {
   Scenario plain(model(), Intervals{}, settings);
   Scenario zero(model(), Intervals{}, settings);
   zero.tasks().attachInterval<wbik::BoxInterval>(zero.relativePosition(), Eigen::Vector3d::Zero(),
-                                                 settings.position_step * settings.dt);
-  zero.tasks().attachInterval<wbik::ConeInterval>(zero.glassAxis(), 0.0,
-                                                  settings.attitude_step * settings.dt);
+                                                 settings.position_step, settings.dt);
+  zero.tasks().attachInterval<wbik::ConeInterval>(zero.glassAxis(), 0.0, settings.attitude_step,
+                                                  settings.dt);
   const int steps = static_cast<int>(settings.duration / settings.dt);
   for (int k = 0; k < steps; ++k) {
     ASSERT_TRUE(plain.step().ok());

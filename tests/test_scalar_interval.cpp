@@ -10,10 +10,14 @@
 #include <stdexcept>
 
 #include "support/command_tasks.hpp"
+#include "support/per_step_units.hpp"
 #include "wbik/intervals/scalar_interval.hpp"
 
 using wbik_test::AxisCommandTask;
 using wbik_test::VectorCommandTask;
+
+using wbik_test::kPerStep;
+using wbik_test::kUncapped;
 
 namespace {
 
@@ -34,7 +38,8 @@ void step(VectorCommandTask& task, wbik::Interval& interval, double gradient) {
 TEST(ScalarInterval, BindsOnlyToOneDimensionalCommands) {
   VectorCommandTask one(1), three(3);
   AxisCommandTask axis;
-  wbik::ScalarInterval interval(-0.1, 0.2, 1.0);
+  wbik::ScalarInterval interval(-0.1, 0.2, 1.0, kPerStep);
+  interval.setMaxSpeed(kUncapped);
   EXPECT_THROW(interval.bind(three), std::invalid_argument);
   EXPECT_THROW(interval.bind(axis), std::invalid_argument);
   EXPECT_NO_THROW(interval.bind(one));
@@ -44,7 +49,8 @@ TEST(ScalarInterval, BindsOnlyToOneDimensionalCommands) {
 TEST(ScalarInterval, StopsAtEitherAsymmetricLimit) {
   VectorCommandTask task(1);
   task.setReference(scalar(1.0));
-  wbik::ScalarInterval interval(-0.25, 0.5, 0.1);
+  wbik::ScalarInterval interval(-0.25, 0.5, 0.1, kPerStep);
+  interval.setMaxSpeed(kUncapped);
   interval.bind(task);
   for (int k = 0; k < 4; ++k)
     step(task, interval, -1.0);  // eq. 10: +0.1 per step
@@ -68,7 +74,8 @@ TEST(ScalarInterval, RandomStepsStayInsideAndFollowTheGradientSign) {
     const double alpha = uniform(rng, 0.01, 3.0);
     VectorCommandTask task(1);
     task.setReference(scalar(uniform(rng, -3.0, 3.0)));
-    wbik::ScalarInterval interval(lower, upper, alpha);
+    wbik::ScalarInterval interval(lower, upper, alpha, kPerStep);
+    interval.setMaxSpeed(kUncapped);
     interval.bind(task);
     for (int k = 0; k < 20; ++k) {
       const double gradient = uniform(rng, -1.0, 1.0);
@@ -87,7 +94,8 @@ TEST(ScalarInterval, RandomStepsStayInsideAndFollowTheGradientSign) {
 TEST(ScalarInterval, ZeroWidthGivesTheReferenceBitForBit) {
   std::mt19937 rng(29);
   VectorCommandTask task(1);
-  wbik::ScalarInterval interval(0.0, 0.0, 2.0);
+  wbik::ScalarInterval interval(0.0, 0.0, 2.0, kPerStep);
+  interval.setMaxSpeed(kUncapped);
   interval.bind(task);
   for (int k = 0; k < 200; ++k) {
     const double reference = k % 10 == 0 ? -0.0 : uniform(rng, -4.0, 4.0);
@@ -99,7 +107,8 @@ TEST(ScalarInterval, ZeroWidthGivesTheReferenceBitForBit) {
 
 TEST(ScalarInterval, NarrowingPullsTheCommandInsideAtOnce) {
   VectorCommandTask task(1);
-  wbik::ScalarInterval interval(-1.0, 1.0, 0.5);
+  wbik::ScalarInterval interval(-1.0, 1.0, 0.5, kPerStep);
+  interval.setMaxSpeed(kUncapped);
   interval.bind(task);
   for (int k = 0; k < 5; ++k)
     step(task, interval, -1.0);
@@ -119,7 +128,8 @@ TEST(ScalarInterval, NarrowingPullsTheCommandInsideAtOnce) {
 
 TEST(ScalarInterval, InvalidLimitsThrowAndKeepThePreviousOnes) {
   VectorCommandTask task(1);
-  wbik::ScalarInterval interval(-0.2, 0.4, 0.5);
+  wbik::ScalarInterval interval(-0.2, 0.4, 0.5, kPerStep);
+  interval.setMaxSpeed(kUncapped);
   interval.bind(task);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(interval.setLimits(0.1, 0.4), std::invalid_argument);    // lower > 0
@@ -128,13 +138,14 @@ TEST(ScalarInterval, InvalidLimitsThrowAndKeepThePreviousOnes) {
   EXPECT_THROW(interval.setLimits(-0.2, nan), std::invalid_argument);
   EXPECT_EQ(interval.lower(), -0.2);
   EXPECT_EQ(interval.upper(), 0.4);
-  EXPECT_THROW(wbik::ScalarInterval(0.1, 0.2, 1.0), std::invalid_argument);
-  EXPECT_THROW(wbik::ScalarInterval(-0.1, 0.2, nan), std::invalid_argument);
+  EXPECT_THROW(wbik::ScalarInterval(0.1, 0.2, 1.0, kPerStep), std::invalid_argument);
+  EXPECT_THROW(wbik::ScalarInterval(-0.1, 0.2, nan, kPerStep), std::invalid_argument);
 }
 
 TEST(ScalarInterval, AMovingReferenceDragsTheInterval) {
   VectorCommandTask task(1);
-  wbik::ScalarInterval interval(-0.1, 0.3, 0.05);
+  wbik::ScalarInterval interval(-0.1, 0.3, 0.05, kPerStep);
+  interval.setMaxSpeed(kUncapped);
   interval.bind(task);
   for (int k = 0; k < 100; ++k) {
     task.setReference(scalar(std::sin(0.1 * k)));
@@ -156,7 +167,8 @@ TEST(ScalarInterval, QuadraticCostDecreasesAndReachesTheConstrainedMinimum) {
     VectorCommandTask task(1);
     task.setReference(scalar(uniform(rng, -1.0, 1.0)));
     task.resetCommand();
-    wbik::ScalarInterval interval(lower, upper, uniform(rng, 0.05, 1.9) / q);
+    wbik::ScalarInterval interval(lower, upper, uniform(rng, 0.05, 1.9) / q, kPerStep);
+    interval.setMaxSpeed(kUncapped);
     interval.bind(task);
     double h = 0.5 * q * std::pow(task.command()[0] - c, 2);
     for (int k = 0; k < 2000; ++k) {

@@ -95,9 +95,11 @@ TEST(SolverOnAsimo, KinematicSubsetGivesTheSameStepsAsFullForwardKinematics) {
           data(m) {
       // Inactive, so it adds no rows; its default framesRead still forces full kinematics.
       if (full) tasks.add<wbik_test::AnyFrameTask>().setActive(false);
-      tasks.attachInterval<wbik::BoxInterval>(relative, Eigen::Vector3d(0.02, 0.02, 0.04), 4e-5)
+      tasks
+          .attachInterval<wbik::BoxInterval>(relative, Eigen::Vector3d(0.02, 0.02, 0.04), 0.02,
+                                             0.002)
           .setSlowDownBand(0.25);
-      tasks.attachInterval<wbik::ConeInterval>(glass, 0.26, 8e-4).setSlowDownBand(0.25);
+      tasks.attachInterval<wbik::ConeInterval>(glass, 0.26, 0.4, 0.002).setSlowDownBand(0.25);
       relative.setReference(Eigen::Vector3d(0.0, 0.0, 0.2));
       glass.setReferenceAxis(Eigen::Vector3d::UnitZ());
       solver = std::make_unique<wbik::Solver>(m, tasks, &cost);

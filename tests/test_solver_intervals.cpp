@@ -19,7 +19,7 @@ TEST(SolverIntervals, Equation9MatchesTheDerivativeOfTheCostAlongTaskDisplacemen
   wbik::TaskSet tasks;
   auto& tip = tasks.add<wbik::PositionTask>(model, "tip");
   // An interval makes the solver compute dH/dx; a huge step width is irrelevant here.
-  tasks.attachInterval<wbik::BoxInterval>(tip, Eigen::Vector3d::Constant(0.05), 1e-3);
+  tasks.attachInterval<wbik::BoxInterval>(tip, Eigen::Vector3d::Constant(0.05), 1.0, 1e-3);
   const wbik::JointLimitCost cost(model);
   wbik::Solver solver(model, tasks, &cost);
   wbik::Data data(model);
@@ -52,8 +52,8 @@ TEST(SolverIntervals, TheCommandMovesDownhillInsideTheBoxAndTheCostFalls) {
   wbik::TaskSet fixed_tasks, free_tasks;
   auto& fixed = fixed_tasks.add<wbik::PositionTask>(model, "tip");
   auto& free = free_tasks.add<wbik::PositionTask>(model, "tip");
-  auto& box =
-      free_tasks.attachInterval<wbik::BoxInterval>(free, Eigen::Vector3d::Constant(0.03), 0.01);
+  auto& box = free_tasks.attachInterval<wbik::BoxInterval>(free, Eigen::Vector3d::Constant(0.03),
+                                                           1.0, 0.01);
   const wbik::JointLimitCost cost(model);
   wbik::Solver fixed_solver(model, fixed_tasks, &cost), free_solver(model, free_tasks, &cost);
   wbik::Data data(model);
@@ -93,7 +93,7 @@ TEST(SolverIntervals, AnAsymmetricBoxKeepsTheCommandBetweenItsOwnLimits) {
   wbik::TaskSet tasks;
   auto& tip = tasks.add<wbik::PositionTask>(model, "tip");
   const Eigen::Vector3d lower(-0.04, -0.005, -0.03), upper(0.005, 0.04, 0.01);
-  auto& box = tasks.attachInterval<wbik::BoxInterval>(tip, lower, upper, 0.01);
+  auto& box = tasks.attachInterval<wbik::BoxInterval>(tip, lower, upper, 1.0, 0.01);
   const wbik::JointLimitCost cost(model);
   wbik::Solver solver(model, tasks, &cost);
   wbik::Data data(model);

@@ -7,7 +7,7 @@ TEST(UmbrellaHeader, DeclaresTheWholeApi) {
   const wbik::Model model = wbik::loadUrdfFile(std::string(WBIK_MODELS_DIR) + "/asimo21.urdf");
   wbik::TaskSet tasks;
   auto& relative = tasks.add<wbik::RelativePositionTask>(model, "bottle_tip", "glass_orifice");
-  tasks.attachInterval<wbik::BoxInterval>(relative, Eigen::Vector3d::Constant(0.01), 1e-4);
+  tasks.attachInterval<wbik::BoxInterval>(relative, Eigen::Vector3d::Constant(0.01), 0.1, 1e-3);
   const wbik::JointLimitCost cost(model);
   wbik::Solver solver(model, tasks, &cost);
   wbik::Data data(model);

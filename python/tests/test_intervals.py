@@ -8,6 +8,10 @@ import pytest
 
 import wbik
 
+# The unit tests state eq. 10-13 per step: dt = 1 s makes the rate alpha per step, and an infinite
+# max_speed switches the default cap off (tested on its own below).
+PER_STEP = 1.0
+
 
 @pytest.fixture()
 def hand_task(asimo):
@@ -17,7 +21,8 @@ def hand_task(asimo):
 
 
 def test_box_interval_moves_and_clips_per_axis(hand_task):
-    box = wbik.BoxInterval([0.02, 0.02, 0.04], 0.01)
+    box = wbik.BoxInterval([0.02, 0.02, 0.04], 0.01, PER_STEP)
+    box.max_speed = math.inf
     box.bind(hand_task)
     box.apply([1.0, -1.0, 0.0])  # eq. 10: x_disp += -alpha * gradient
     np.testing.assert_allclose(box.displacement, [-0.01, 0.01, 0.0])
@@ -27,7 +32,7 @@ def test_box_interval_moves_and_clips_per_axis(hand_task):
     box.reset()
     np.testing.assert_array_equal(box.displacement, [0.0, 0.0, 0.0])
     np.testing.assert_array_equal(hand_task.command, hand_task.reference)
-    asymmetric = wbik.BoxInterval([-0.01, 0.0, -0.5], [0.03, 0.0, 0.5], 1.0)
+    asymmetric = wbik.BoxInterval([-0.01, 0.0, -0.5], [0.03, 0.0, 0.5], 1.0, PER_STEP)
     np.testing.assert_array_equal(asymmetric.lower_limits, [-0.01, 0.0, -0.5])
     np.testing.assert_array_equal(asymmetric.upper_limits, [0.03, 0.0, 0.5])
     box.set_half_sizes([0.01, 0.01, 0.01])
@@ -36,7 +41,7 @@ def test_box_interval_moves_and_clips_per_axis(hand_task):
     with pytest.raises(ValueError):
         box.set_limits([0.01, 0.0, 0.0], [0.02, 0.0, 0.0])
     with pytest.raises(ValueError, match="3 axes but task"):
-        wbik.BoxInterval([0.1, 0.1, 0.1], 1.0).bind(wbik.JointTask(hand_task_model(), ["r_elbow"]))
+        wbik.BoxInterval([0.1, 0.1, 0.1], 1.0, PER_STEP).bind(wbik.JointTask(hand_task_model(), ["r_elbow"]))
 
 
 def hand_task_model():
@@ -47,22 +52,24 @@ def hand_task_model():
 def test_scalar_interval(asimo):
     task = wbik.JointTask(asimo, ["r_elbow"])
     task.set_reference([-1.0])
-    interval = wbik.ScalarInterval(-0.1, 0.2, 0.5)
+    interval = wbik.ScalarInterval(-0.1, 0.2, 0.5, PER_STEP)
+    interval.max_speed = math.inf
     interval.bind(task)
     interval.apply([-1.0])
     assert interval.offset == pytest.approx(0.2) and task.command[0] == pytest.approx(-0.8)
     interval.set_limits(-0.1, 0.1)  # a narrower interval holds the displacement inside at once
     assert interval.offset == pytest.approx(0.1)
     assert (interval.lower, interval.upper) == (-0.1, 0.1)
-    assert repr(interval) == "ScalarInterval(lower=-0.1, upper=0.1, step_width=0.5)"
+    assert repr(interval) == "ScalarInterval(lower=-0.1, upper=0.1, rate=0.5, dt=1.0)"
     with pytest.raises(ValueError):
-        wbik.ScalarInterval(0.1, 0.2, 1.0)
+        wbik.ScalarInterval(0.1, 0.2, 1.0, PER_STEP)
 
 
 def test_ellipsoid_interval_projects_onto_the_nearest_point(asimo):
     task = wbik.PositionTask(asimo, "r_hand", axes="xy")
     radii = np.array([0.1, 0.2])
-    interval = wbik.EllipsoidInterval(radii, 1.0)
+    interval = wbik.EllipsoidInterval(radii, 1.0, PER_STEP)
+    interval.max_speed = math.inf
     interval.bind(task)
     outside = np.array([0.3, 0.25])
     interval.apply(-outside)
@@ -86,7 +93,8 @@ def test_cone_interval_keeps_the_axis_inside(asimo):
     wbik.forward_kinematics(asimo, data, q)
     task = wbik.Attitude2DTask(asimo, "glass_orifice")
     task.update(asimo, data)
-    cone = wbik.ConeInterval(0.2, 1.0)
+    cone = wbik.ConeInterval(0.2, 1.0, PER_STEP)
+    cone.max_speed = math.inf
     cone.bind(task)
     for _ in range(5):
         cone.apply([3.0, -2.0])
@@ -99,32 +107,50 @@ def test_cone_interval_keeps_the_axis_inside(asimo):
     cone.reset()
     assert cone.displacement_angle == 0.0
     with pytest.raises(ValueError, match="axis task"):
-        wbik.BoxInterval([0.1, 0.1], 1.0).bind(task)
+        wbik.BoxInterval([0.1, 0.1], 1.0, PER_STEP).bind(task)
     with pytest.raises(ValueError):
         cone.bind(wbik.PositionTask(asimo, "r_hand"))
     with pytest.raises(ValueError, match="needs 2 entries"):
         cone.apply([1.0])
 
 
-def test_shaping_parameters_are_checked():
-    box = wbik.BoxInterval([0.1], 0.5)
-    assert box.step_width == 0.5 and box.max_step == math.inf and box.slow_down_band == 0.0
-    box.step_width = 0.25
-    box.set_max_step(0.01)
+def test_rates_speeds_and_shaping_are_checked():
+    box = wbik.BoxInterval([0.1], 0.5, 0.002)
+    assert (box.rate, box.dt, box.step_width) == (0.5, 0.002, 0.5 * 0.002)  # eq. 10: alpha
+    # The default cap: the width 0.2 m crossed in DEFAULT_CROSSING_TIME (0.1 s), i.e. 2 m/s.
+    assert wbik.DisplacementInterval.DEFAULT_CROSSING_TIME == 0.1
+    assert box.max_speed == pytest.approx(2.0) and box.max_step == pytest.approx(0.004)
+    box.set_half_sizes([0.05])
+    assert box.max_speed == pytest.approx(1.0)  # follows the size
+    box.rate = 0.25
+    box.dt = 0.001
+    box.set_max_speed(0.01)
     box.slow_down_band = 0.3
-    assert (box.step_width, box.max_step, box.slow_down_band) == (0.25, 0.01, 0.3)
-    for setter, value in ((box.set_step_width, -1.0), (box.set_max_step, 0.0),
+    assert (box.rate, box.dt, box.max_speed, box.slow_down_band) == (0.25, 0.001, 0.01, 0.3)
+    assert box.step_width == 0.25 * 0.001 and box.max_step == pytest.approx(1e-5)
+    box.use_default_max_speed()
+    assert box.max_speed == pytest.approx(1.0)
+    for setter, value in ((box.set_rate, -1.0), (box.set_dt, 0.0), (box.set_max_speed, 0.0),
                           (box.set_slow_down_band, 1.5)):
         with pytest.raises(ValueError):
             setter(value)
-    assert box.step_width == 0.25  # kept
+    assert (box.rate, box.dt) == (0.25, 0.001)  # kept
+    with pytest.raises(ValueError, match="control period"):
+        wbik.ConeInterval(0.1, 1.0, 0.0)
+
+
+def test_the_default_cap_holds_a_large_gradient_to_the_narrowest_width_per_tenth_second(hand_task):
+    box = wbik.BoxInterval([0.02, 0.02, 0.0], 0.5, 0.004)
+    box.bind(hand_task)
+    box.apply([100.0, 0.0, 0.0])  # uncapped: 0.5 * 0.004 * 100 = 0.2 m, five boxes in one step
+    np.testing.assert_allclose(box.displacement, [-0.04 * 0.004 / 0.1, 0.0, 0.0])
 
 
 def test_attach_replace_and_detach_keep_python_objects_valid(asimo):
     tasks = wbik.TaskSet()
     hand = tasks.add_position_task(asimo, "r_hand")
     other = tasks.add_position_task(asimo, "l_hand")
-    first = wbik.BoxInterval([0.01, 0.01, 0.01], 1.0)
+    first = wbik.BoxInterval([0.01, 0.01, 0.01], 1.0, PER_STEP)
     tasks.attach_interval(hand, first)
     assert tasks.interval(hand) is first and tasks.interval(other) is None
     assert tasks.has_intervals()
@@ -137,7 +163,7 @@ def test_attach_replace_and_detach_keep_python_objects_valid(asimo):
     with pytest.raises(ValueError, match="detach it first"):
         first.bind(foreign)
     tasks.attach_interval(hand, first)  # again to its own task: allowed
-    second = wbik.EllipsoidInterval([0.02, 0.02, 0.02], 1.0)
+    second = wbik.EllipsoidInterval([0.02, 0.02, 0.02], 1.0, PER_STEP)
     tasks.attach_interval(hand, second)  # replaces the first, which stays usable
     assert tasks.interval(hand) is second
     first.apply([1.0, 0.0, 0.0])
@@ -148,9 +174,9 @@ def test_attach_replace_and_detach_keep_python_objects_valid(asimo):
     assert elsewhere.interval(foreign) is first
     elsewhere.attach_interval(foreign, second)  # and so is a detached one
     with pytest.raises(ValueError, match="does not belong"):
-        tasks.attach_interval(wbik.PositionTask(asimo, "r_hand"), wbik.BoxInterval([0.1] * 3, 1.0))
+        tasks.attach_interval(wbik.PositionTask(asimo, "r_hand"), wbik.BoxInterval([0.1] * 3, 1.0, PER_STEP))
     # The set keeps an attached interval; the interval keeps the set (and its task) alive.
-    cone = wbik.ConeInterval(0.1, 1.0)
+    cone = wbik.ConeInterval(0.1, 1.0, PER_STEP)
     glass = tasks.add_attitude_2d_task(asimo, "glass_orifice")
     tasks.attach_interval(glass, cone)
     del tasks, glass, hand, other

@@ -272,7 +272,7 @@ def test_new_tasks_in_a_task_set_and_lifetimes():
     J = tasks.update(model, data)
     np.testing.assert_array_equal(J[:4], pose.update(model, data))
     np.testing.assert_array_equal(J[4:], gaze.update(model, data))
-    tasks.attach_interval(pose, wbik.BoxInterval([0.01, 0.01, 0.01], 0.01))
+    tasks.attach_interval(pose, wbik.BoxInterval([0.01, 0.01, 0.01], 0.01, 0.001))
     del model, tasks
     gc.collect()
     assert pose.name == "pose(l_hand, position xyz, rotation z)" and standalone.dim == 6

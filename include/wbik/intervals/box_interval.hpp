@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -16,15 +17,16 @@ namespace wbik {
 
 class BoxInterval : public VectorInterval {
  public:
-  /// The symmetric box [-half_sizes, half_sizes] (Fig. 4); `step_width` is alpha of eq. 10.
-  BoxInterval(const Eigen::Ref<const Eigen::VectorXd>& half_sizes, double step_width)
-      : VectorInterval("BoxInterval", step_width) {
+  /// The symmetric box [-half_sizes, half_sizes] (Fig. 4). `rate` per second and the control
+  /// period `dt` (s) give alpha of eq. 10 = rate * dt; see DisplacementInterval.
+  BoxInterval(const Eigen::Ref<const Eigen::VectorXd>& half_sizes, double rate, double dt)
+      : VectorInterval("BoxInterval", rate, dt) {
     setHalfSizes(half_sizes);
   }
   /// The box [lower, upper] around the reference, lower <= 0 <= upper on every axis.
   BoxInterval(const Eigen::Ref<const Eigen::VectorXd>& lower,
-              const Eigen::Ref<const Eigen::VectorXd>& upper, double step_width)
-      : BoxInterval("BoxInterval", lower, upper, step_width) {}
+              const Eigen::Ref<const Eigen::VectorXd>& upper, double rate, double dt)
+      : BoxInterval("BoxInterval", lower, upper, rate, dt) {}
 
   /// Symmetric limits; entries must be >= 0 (infinity: a free axis). On an invalid value or,
   /// once bound, a size other than the task's, throws std::invalid_argument and keeps the
@@ -37,6 +39,7 @@ class BoxInterval : public VectorInterval {
                                     " must be >= 0, got " + std::to_string(half_sizes[i]));
     upper_ = half_sizes;
     lower_ = -upper_;
+    setWidth(narrowestWidth());
     clipDisplacement();
   }
   /// Per-axis limits, lower <= 0 <= upper (+-infinity allowed), checked like setHalfSizes().
@@ -51,6 +54,7 @@ class BoxInterval : public VectorInterval {
                                     "]");
     lower_ = lower;
     upper_ = upper;
+    setWidth(narrowestWidth());
     clipDisplacement();
   }
 
@@ -59,8 +63,8 @@ class BoxInterval : public VectorInterval {
 
  protected:
   BoxInterval(const char* kind, const Eigen::Ref<const Eigen::VectorXd>& lower,
-              const Eigen::Ref<const Eigen::VectorXd>& upper, double step_width)
-      : VectorInterval(kind, step_width) {
+              const Eigen::Ref<const Eigen::VectorXd>& upper, double rate, double dt)
+      : VectorInterval(kind, rate, dt) {
     setLimits(lower, upper);
   }
 
@@ -86,6 +90,16 @@ class BoxInterval : public VectorInterval {
   }
 
  private:
+  /// The smallest non-zero upper - lower (infinity when every axis is free or fixed).
+  double narrowestWidth() const {
+    double width = std::numeric_limits<double>::infinity();
+    for (Eigen::Index i = 0; i < lower_.size(); ++i) {
+      const double w = upper_[i] - lower_[i];
+      if (w > 0.0 && w < width) width = w;
+    }
+    return width;
+  }
+
   void checkSize(Eigen::Index lower_size, Eigen::Index upper_size) const {
     if (lower_size != upper_size)
       throw std::invalid_argument(std::string(kind()) + ": " + std::to_string(lower_size) +

@@ -18,9 +18,9 @@ namespace wbik {
 class ConeInterval : public DisplacementInterval {
  public:
   /// Half-angle `max_angle` in [0, pi] (0: exact tracking, pi: the whole sphere); alpha of
-  /// eq. 11 = `step_width`.
-  ConeInterval(double max_angle, double step_width)
-      : DisplacementInterval("ConeInterval", step_width) {
+  /// eq. 11 = rate * dt (`rate` per second, `dt` the control period in s).
+  ConeInterval(double max_angle, double rate, double dt)
+      : DisplacementInterval("ConeInterval", rate, dt) {
     setMaxAngle(max_angle);
   }
 
@@ -53,10 +53,7 @@ class ConeInterval : public DisplacementInterval {
       Eigen::Vector3d step = rotation.cross(command_);  // eq. 11, tangent to the sphere at a_cmd
       if (!step.allFinite()) step.setZero();
       if (slowDownBand() > 0.0) slowDown(step);
-      if (maxStep() < std::numeric_limits<double>::infinity()) {  // no square root otherwise
-        const double length = step.norm();
-        if (length > maxStep()) step *= maxStep() / length;
-      }
+      capStep(step);  // radians: |step| is the angle of the great-circle motion
       const Eigen::Vector3d previous = command_;
       command_ = unit_sphere::greatCircleStep(command_, step);
       clip(previous, step);
@@ -85,6 +82,7 @@ class ConeInterval : public DisplacementInterval {
       throw std::invalid_argument("ConeInterval: max angle must be in [0, pi], got " +
                                   std::to_string(max_angle));
     max_angle_ = max_angle;
+    setWidth(max_angle > 0.0 ? 2.0 * max_angle : std::numeric_limits<double>::infinity());
     detail::sinCosScalar(max_angle, sin_max_angle_, cos_max_angle_);
     if (task_ != nullptr) clip(command_, Eigen::Vector3d::Zero());
   }

@@ -18,9 +18,10 @@ namespace wbik {
 
 class EllipsoidInterval : public VectorInterval {
  public:
-  /// Semi-axes `radii` (>= 0, finite); `step_width` is alpha of eq. 10.
-  EllipsoidInterval(const Eigen::Ref<const Eigen::VectorXd>& radii, double step_width)
-      : VectorInterval("EllipsoidInterval", step_width) {
+  /// Semi-axes `radii` (>= 0, finite); alpha of eq. 10 = rate * dt (`rate` per second, `dt` the
+  /// control period in s).
+  EllipsoidInterval(const Eigen::Ref<const Eigen::VectorXd>& radii, double rate, double dt)
+      : VectorInterval("EllipsoidInterval", rate, dt) {
     setRadii(radii);
   }
 
@@ -37,6 +38,10 @@ class EllipsoidInterval : public VectorInterval {
         throw std::invalid_argument("EllipsoidInterval: radius " + std::to_string(i) +
                                     " must be finite and >= 0, got " + std::to_string(radii[i]));
     radii_ = radii;
+    double width = std::numeric_limits<double>::infinity();
+    for (Eigen::Index i = 0; i < radii_.size(); ++i)
+      if (radii_[i] > 0.0) width = std::min(width, 2.0 * radii_[i]);
+    setWidth(width);
     clipDisplacement();
   }
   const Eigen::VectorXd& radii() const { return radii_; }

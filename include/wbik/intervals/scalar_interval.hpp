@@ -12,10 +12,11 @@ namespace wbik {
 
 class ScalarInterval : public BoxInterval {
  public:
-  /// x_cmd in [x_ref + lower, x_ref + upper], lower <= 0 <= upper; alpha = `step_width`.
-  ScalarInterval(double lower, double upper, double step_width)
+  /// x_cmd in [x_ref + lower, x_ref + upper], lower <= 0 <= upper; alpha of eq. 10 = rate * dt
+  /// (`rate` per second, `dt` the control period in s).
+  ScalarInterval(double lower, double upper, double rate, double dt)
       : BoxInterval("ScalarInterval", Eigen::Matrix<double, 1, 1>(lower),
-                    Eigen::Matrix<double, 1, 1>(upper), step_width) {}
+                    Eigen::Matrix<double, 1, 1>(upper), rate, dt) {}
 
   /// Throws std::invalid_argument, keeping the previous limits, unless lower <= 0 <= upper.
   /// A narrower interval holds the displacement inside at once. No allocation.

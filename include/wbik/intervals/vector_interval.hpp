@@ -1,8 +1,9 @@
 #pragma once
 // The displacement loop of eq. 10 for tasks with a vector command (VectorTask): the interval owns
 // x_disp, relative to the reference, so a moving reference drags the interval along. Each step
-// x_disp += -alpha * dH/dx^T, then x_disp is clipped to the interval's shape (a derived class)
-// and the task's command is set to x_ref + x_disp.
+// x_disp += -alpha * dH/dx^T (alpha = rate * dt, the step capped at maxSpeed() * dt), then x_disp
+// is clipped to the interval's shape (a derived class) and the task's command is set to x_ref +
+// x_disp.
 
 #include <Eigen/Core>
 #include <limits>
@@ -49,10 +50,7 @@ class VectorInterval : public DisplacementInterval {
       step_.setZero();
     }
     if (slowDownBand() > 0.0) slowDown(previous_displacement_, step_);
-    if (maxStep() < std::numeric_limits<double>::infinity()) {  // no square root otherwise
-      const double length = step_.norm();
-      if (length > maxStep()) step_ *= maxStep() / length;
-    }
+    capStep(step_);
     displacement_ = previous_displacement_ + step_;
     clip(displacement_);
     writeCommand();
@@ -74,7 +72,7 @@ class VectorInterval : public DisplacementInterval {
   const Eigen::VectorXd& displacement() const { return displacement_; }
 
  protected:
-  VectorInterval(const char* kind, double step_width) : DisplacementInterval(kind, step_width) {}
+  VectorInterval(const char* kind, double rate, double dt) : DisplacementInterval(kind, rate, dt) {}
 
   /// Number of axes of the interval's shape; a bound task must command that many values.
   virtual int shapeSize() const = 0;
