@@ -96,5 +96,6 @@ void registerKinematicsBenchmarks();
 void registerPouringBenchmarks();
 void registerScalingBenchmarks();
 void registerCollisionBenchmarks();
+void registerIntervalBenchmarks();
 
 }  // namespace wbik_bench

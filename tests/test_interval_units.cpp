@@ -190,6 +190,9 @@ TEST(IntervalUnits, PouringRunsAsWithPerStepWidthsInEveryPaperCase) {
   for (const Intervals& intervals : paperCases()) {
     const Comparison c = compare(intervals);
     EXPECT_LE(c.max_q_difference, 1e-9) << "cone " << intervals.cone_deg;
+    // In fact bit for bit: both compute alpha as one product (rate * dt, and (rate * dt) * 1 s),
+    // and a cap that does not bind changes no bit.
+    EXPECT_EQ(c.max_q_difference, 0.0);
     EXPECT_LE(c.peak_cost_difference, 1e-9);
     // The default caps: 40 mm / 0.1 s = 0.4 m/s (the +-20 mm axes) and 30 deg / 0.1 s = 5.2
     // rad/s; the commands move at most 0.124 m/s and 0.78 rad/s (measured).
