@@ -24,7 +24,6 @@
 #include "wbik/tasks/position_task.hpp"
 
 using wbik_test::kPerStep;
-using wbik_test::kUncapped;
 
 namespace {
 

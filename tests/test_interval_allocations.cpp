@@ -22,7 +22,6 @@ using wbik_test::AxisCommandTask;
 using wbik_test::VectorCommandTask;
 
 using wbik_test::kPerStep;
-using wbik_test::kUncapped;
 
 namespace {
 
@@ -61,14 +60,19 @@ long allocationsOfARun(Task& task, Interval& interval,
 TEST(IntervalAllocations, BoxIntervalStepsDoNotAllocate) {
   VectorCommandTask task(6);
   wbik::BoxInterval box(Eigen::Matrix<double, 6, 1>::Constant(0.3), 0.7, kPerStep);
-  box.setMaxSpeed(kUncapped);
   box.setSlowDownBand(0.1);
   box.setMaxSpeed(0.2);
   box.bind(task);
   const Eigen::Matrix<double, 6, 1> smaller = Eigen::Matrix<double, 6, 1>::Constant(0.1);
   Eigen::Matrix<double, 6, 1> reference;
   EXPECT_EQ(allocationsOfARun(
-                task, box, randomGradients(6, 500, 1), [&] { box.setHalfSizes(smaller); },
+                task, box, randomGradients(6, 500, 1),
+                [&] {
+                  box.setHalfSizes(smaller);
+                  box.setControlPeriod(0.5);  // rates and speeds change without allocating
+                  box.setRate(0.6);
+                  box.useDefaultMaxSpeed();
+                },
                 [&](double t) {
                   reference.setConstant(t);
                   task.setReference(reference);
@@ -79,7 +83,6 @@ TEST(IntervalAllocations, BoxIntervalStepsDoNotAllocate) {
 TEST(IntervalAllocations, ScalarIntervalStepsDoNotAllocate) {
   VectorCommandTask task(1);
   wbik::ScalarInterval interval(-0.2, 0.5, 0.4, kPerStep);
-  interval.setMaxSpeed(kUncapped);
   interval.setSlowDownBand(0.3);
   interval.bind(task);
   EXPECT_EQ(allocationsOfARun(
@@ -94,7 +97,6 @@ TEST(IntervalAllocations, ScalarIntervalStepsDoNotAllocate) {
 TEST(IntervalAllocations, EllipsoidIntervalStepsDoNotAllocate) {
   VectorCommandTask task(4);
   wbik::EllipsoidInterval interval(Eigen::Vector4d(0.3, 0.1, 0.0, 0.5), 0.9, kPerStep);
-  interval.setMaxSpeed(kUncapped);
   interval.setSlowDownBand(0.2);
   interval.setMaxSpeed(0.3);
   interval.bind(task);
@@ -111,7 +113,6 @@ TEST(IntervalAllocations, EllipsoidIntervalStepsDoNotAllocate) {
 TEST(IntervalAllocations, ConeIntervalStepsDoNotAllocate) {
   AxisCommandTask task;
   wbik::ConeInterval cone(0.8, 1.5, kPerStep);
-  cone.setMaxSpeed(kUncapped);
   cone.setSlowDownBand(0.2);
   cone.setMaxSpeed(0.5);
   cone.bind(task);
