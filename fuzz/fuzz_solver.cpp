@@ -175,19 +175,21 @@ void addTask(FuzzedDataProvider& in, const wbik::Model& model, wbik::TaskSet& ta
   switch (in.ConsumeIntegralInRange(0, 3)) {
     case 0:
       tasks.attachInterval<wbik::BoxInterval>(*task, anyVector(in, in.ConsumeIntegralInRange(1, 3)),
-                                              anyDouble(in, 0.0, 1.0));
+                                              anyDouble(in, 0.0, 1.0), anyDouble(in, 0.0, 0.1));
       break;
     case 1:
       tasks.attachInterval<wbik::ConeInterval>(*task, anyDouble(in, 0.0, 3.2),
-                                               anyDouble(in, 0.0, 1.0));
+                                               anyDouble(in, 0.0, 1.0), anyDouble(in, 0.0, 0.1));
       break;
     case 2:
       tasks.attachInterval<wbik::ScalarInterval>(*task, anyDouble(in, -1.0, 0.0),
-                                                 anyDouble(in, 0.0, 1.0), anyDouble(in, 0.0, 1.0));
+                                                 anyDouble(in, 0.0, 1.0), anyDouble(in, 0.0, 1.0),
+                                                 anyDouble(in, 0.0, 0.1));
       break;
     default:
       tasks.attachInterval<wbik::EllipsoidInterval>(
-          *task, anyVector(in, in.ConsumeIntegralInRange(1, 3)), anyDouble(in, 0.0, 1.0));
+          *task, anyVector(in, in.ConsumeIntegralInRange(1, 3)), anyDouble(in, 0.0, 1.0),
+          anyDouble(in, 0.0, 0.1));
       break;
   }
 }
