@@ -97,5 +97,6 @@ void registerPouringBenchmarks();
 void registerSaturatedBenchmarks();
 void registerScalingBenchmarks();
 void registerCollisionBenchmarks();
+void registerIntervalBenchmarks();
 
 }  // namespace wbik_bench
