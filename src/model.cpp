@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <limits>
 #include <sstream>
 #include <utility>
 
@@ -41,6 +42,11 @@ void Model::moveFrom(Model& other) {
   placements_ = std::move(other.placements_);
   axes_ = std::move(other.axes_);
   joint_dofs_ = std::move(other.joint_dofs_);
+  joint_position_indices_ = std::move(other.joint_position_indices_);
+  floating_joints_ = std::move(other.floating_joints_);
+  velocity_names_ = std::move(other.velocity_names_);
+  velocity_of_position_ = std::move(other.velocity_of_position_);
+  position_of_velocity_ = std::move(other.position_of_velocity_);
   mimic_multipliers_ = std::move(other.mimic_multipliers_);
   mimic_offsets_ = std::move(other.mimic_offsets_);
   joint_names_ = std::move(other.joint_names_);
@@ -56,8 +62,11 @@ void Model::moveFrom(Model& other) {
   frame_shortcuts_ = std::move(other.frame_shortcuts_);
   // The source becomes the empty model (only the world frame), whatever the moves left in it.
   other.spec_ = ModelSpec();
-  for (auto* v : {&other.parents_, &other.joint_dofs_, &other.revolute_joints_})
+  for (auto* v : {&other.parents_, &other.joint_dofs_, &other.revolute_joints_,
+                  &other.joint_position_indices_, &other.floating_joints_,
+                  &other.velocity_of_position_, &other.position_of_velocity_})
     v->clear();
+  other.velocity_names_.clear();
   other.joint_types_.clear();
   other.placements_.clear();
   other.axes_.clear();
@@ -113,7 +122,7 @@ int Model::dofIndex(std::string_view name) const {
   const int j = findIndex(joint_names_, name);
   if (j >= 0) {
     const std::size_t u = static_cast<std::size_t>(j);
-    const std::string& leader = dof_names_[static_cast<std::size_t>(joint_dofs_[u])];
+    const std::string& leader = dof_names_[static_cast<std::size_t>(joint_position_indices_[u])];
     std::ostringstream coupling;
     coupling << mimic_multipliers_[u] << " * " << leader << " + " << mimic_offsets_[u];
     throw ModelError("joint '" + std::string(name) + "' is a mimic of '" + leader + "' (" +
@@ -121,6 +130,29 @@ int Model::dofIndex(std::string_view name) const {
                      ") and has no coordinate of its own; name its leader '" + leader + "'");
   }
   throw ModelError(unknownNameMessage("joint coordinate", name, dof_names_));
+}
+
+int Model::velocityIndex(std::string_view name) const {
+  const int i = findIndex(velocity_names_, name);
+  if (i >= 0) return i;
+  const int p = findIndex(dof_names_, name);
+  if (p >= 0 && velocity_of_position_[static_cast<std::size_t>(p)] >= 0)
+    return velocity_of_position_[static_cast<std::size_t>(p)];
+  if (p >= 0)
+    throw ModelError("'" + std::string(name) +
+                     "' is a position coordinate of a floating joint and has no velocity "
+                     "coordinate of its own (those are <joint>_vx, _vy, _vz, _wx, _wy, _wz)");
+  throw ModelError(unknownNameMessage("velocity coordinate", name, velocity_names_));
+}
+
+double Model::lowerLimitOfVelocity(int i) const {
+  const int p = position_of_velocity_[static_cast<std::size_t>(i)];
+  return p >= 0 ? lower_[p] : -std::numeric_limits<double>::infinity();
+}
+
+double Model::upperLimitOfVelocity(int i) const {
+  const int p = position_of_velocity_[static_cast<std::size_t>(i)];
+  return p >= 0 ? upper_[p] : std::numeric_limits<double>::infinity();
 }
 
 int Model::jointIndex(std::string_view name) const {

@@ -186,9 +186,9 @@ Model ModelBuilder::build() const {
   std::unordered_map<std::string, int> single_dof_joint;  // URDF joint name -> elementary joint
   std::vector<PendingMimic> mimics;
 
+  std::vector<int> floating_axis;  // per elementary joint: JointShortcut::floating_axis
   auto addElementary = [&](const std::string& name, ElementaryJointType type, int parent,
-                           const Eigen::Isometry3d& placement, const Eigen::Vector3d& axis,
-                           bool bounded, double lower, double upper, double velocity) {
+                           const Eigen::Isometry3d& placement, const Eigen::Vector3d& axis) {
     const int index = static_cast<int>(m.parents_.size());
     m.parents_.push_back(parent);
     m.joint_types_.push_back(type);
@@ -197,21 +197,38 @@ Model ModelBuilder::build() const {
     m.joint_names_.push_back(name);
     m.mimic_multipliers_.push_back(1.0);
     m.mimic_offsets_.push_back(0.0);
-    m.joint_dofs_.push_back(static_cast<int>(m.dof_names_.size()));
-    m.dof_names_.push_back(name);
-    m.bounded_.push_back(bounded);
-    return std::make_tuple(index, lower, upper, velocity);
+    m.joint_dofs_.push_back(static_cast<int>(m.velocity_names_.size()));
+    m.joint_position_indices_.push_back(static_cast<int>(m.dof_names_.size()));
+    floating_axis.push_back(-1);
+    return index;
   };
   std::vector<double> lower, upper, velocity;
+  // URDF files often write velocity="0" for "not given"; treat it as no limit.
+  auto velocityLimit = [](double v) {
+    return v > 0.0 ? v : std::numeric_limits<double>::infinity();
+  };
+  auto addPositionCoordinate = [&](const std::string& name, bool bounded, double lo, double hi,
+                                   int velocity_index) {
+    m.dof_names_.push_back(name);
+    m.bounded_.push_back(bounded);
+    m.velocity_of_position_.push_back(velocity_index);
+    lower.push_back(lo);
+    upper.push_back(hi);
+  };
+  auto addVelocityCoordinate = [&](const std::string& name, double vel, int position_index) {
+    m.velocity_names_.push_back(name);
+    m.position_of_velocity_.push_back(position_index);
+    velocity.push_back(velocityLimit(vel));
+  };
+  // An elementary joint with a coordinate of its own, on both sides.
   auto addDof = [&](const std::string& name, ElementaryJointType type, int parent,
                     const Eigen::Isometry3d& placement, const Eigen::Vector3d& axis, bool bounded,
                     double lo, double hi, double vel) {
-    auto [index, l, u, v] =
-        addElementary(name, type, parent, placement, axis, bounded, lo, hi, vel);
-    lower.push_back(l);
-    upper.push_back(u);
-    // URDF files often write velocity="0" for "not given"; treat it as no limit.
-    velocity.push_back(v > 0.0 ? v : std::numeric_limits<double>::infinity());
+    const int index = addElementary(name, type, parent, placement, axis);
+    const int q_index = static_cast<int>(m.dof_names_.size());
+    const int v_index = static_cast<int>(m.velocity_names_.size());
+    addPositionCoordinate(name, bounded, lo, hi, v_index);
+    addVelocityCoordinate(name, vel, q_index);
     return index;
   };
 
@@ -267,11 +284,9 @@ Model ModelBuilder::build() const {
         const E type = j.type == JointType::Prismatic ? E::Prismatic : E::Revolute;
         if (j.mimic) {
           // A mimic joint has no coordinate of its own (and its own limits are not used).
-          auto [index, lo, hi, vel] = addElementary(j.name, type, last, T, a, bounded, 0, 0, 0);
-          (void)lo, (void)hi, (void)vel;
-          m.dof_names_.pop_back();
-          m.bounded_.pop_back();
+          const int index = addElementary(j.name, type, last, T, a);
           m.joint_dofs_.back() = -1;
+          m.joint_position_indices_.back() = -1;
           mimics.push_back(PendingMimic{index, j.name, *j.mimic});
           last = index;
         } else {
@@ -282,12 +297,22 @@ Model ModelBuilder::build() const {
         break;
       }
       case JointType::Floating: {
-        // Translations along the parent's axes, then z-y-x Euler angles (URDF rpy order).
-        const char* names[6] = {"_tx", "_ty", "_tz", "_rz", "_ry", "_rx"};
-        const int axes[6] = {0, 1, 2, 2, 1, 0};
-        for (int k = 0; k < 6; ++k)
-          last = addDof(j.name + names[k], k < 3 ? E::Prismatic : E::Revolute, last, k == 0 ? T : I,
-                        Eigen::Vector3d::Unit(axes[k]), false, -inf, inf, j.velocity);
+        // Seven position coordinates, the base pose in the joint frame (x, y, z, qx, qy, qz, qw);
+        // six velocity coordinates, the base's twist in its own frame. One elementary joint per
+        // velocity coordinate: its axis is the base frame's x, y or z through the base origin.
+        const int q_index = static_cast<int>(m.dof_names_.size());
+        const char* positions[7] = {"_x", "_y", "_z", "_qx", "_qy", "_qz", "_qw"};
+        const char* velocities[6] = {"_vx", "_vy", "_vz", "_wx", "_wy", "_wz"};
+        for (int k = 0; k < 7; ++k)
+          addPositionCoordinate(j.name + positions[k], false, -inf, inf, -1);
+        for (int k = 0; k < 6; ++k) {
+          last = addElementary(j.name + velocities[k], k < 3 ? E::Prismatic : E::Revolute, last,
+                               k == 0 ? T : I, Eigen::Vector3d::Unit(k % 3));
+          m.joint_position_indices_.back() = q_index;
+          floating_axis.back() = k;
+          addVelocityCoordinate(j.name + velocities[k], j.velocity, -1);
+        }
+        m.floating_joints_.push_back(last - 5);
         break;
       }
       case JointType::Planar: {
@@ -304,14 +329,15 @@ Model ModelBuilder::build() const {
   }
   if (m.frames_.size() != s.links.size()) fail("some links are not connected to the root");
 
-  // Floating and planar joints name their coordinates "<joint>_tx" etc., which may clash with
-  // the name of another joint; name look-ups must stay unambiguous.
-  {
+  // Floating and planar joints name their coordinates "<joint>_x", "<joint>_tx" etc., which may
+  // clash with the name of another joint; name look-ups must stay unambiguous.
+  for (const auto* list : {&m.joint_names_, &m.dof_names_, &m.velocity_names_}) {
     std::unordered_set<std::string> names;
-    for (const std::string& name : m.joint_names_)
+    for (const std::string& name : *list)
       if (!names.insert(name).second)
         fail("the joint coordinate name '" + name +
-             "' is used twice (floating and planar joints name theirs <joint>_tx, _ty, ...)");
+             "' is used twice (floating joints name theirs <joint>_x, _qw, _vx, _wx, ..., planar "
+             "joints <joint>_tx, _ty, _rz)");
   }
 
   // Mimic joints follow their master's coordinate; chains of mimics are composed.
@@ -344,6 +370,8 @@ Model ModelBuilder::build() const {
     }
     m.joint_dofs_[static_cast<std::size_t>(p.joint)] =
         m.joint_dofs_[static_cast<std::size_t>(it->second)];
+    m.joint_position_indices_[static_cast<std::size_t>(p.joint)] =
+        m.joint_position_indices_[static_cast<std::size_t>(it->second)];
     m.mimic_multipliers_[static_cast<std::size_t>(p.joint)] = multiplier;
     m.mimic_offsets_[static_cast<std::size_t>(p.joint)] = offset;
   }
@@ -351,11 +379,14 @@ Model ModelBuilder::build() const {
   const Eigen::Index n = static_cast<Eigen::Index>(m.dof_names_.size());
   m.lower_ = Eigen::Map<const Eigen::VectorXd>(lower.data(), n);
   m.upper_ = Eigen::Map<const Eigen::VectorXd>(upper.data(), n);
-  m.velocity_limits_ = Eigen::Map<const Eigen::VectorXd>(velocity.data(), n);
+  m.velocity_limits_ = Eigen::Map<const Eigen::VectorXd>(
+      velocity.data(), static_cast<Eigen::Index>(m.velocity_names_.size()));
   m.zero_points_.setZero(n);
   for (Eigen::Index i = 0; i < n; ++i)
     if (m.bounded_[static_cast<std::size_t>(i)])
       m.zero_points_[i] = 0.5 * (m.lower_[i] + m.upper_[i]);
+  for (int f : m.floating_joints_)  // the identity rotation: qw = 1
+    m.zero_points_[m.joint_position_indices_[static_cast<std::size_t>(f)] + 6] = 1.0;
 
   // User frames, attached to links or to frames defined before them.
   for (const FrameSpec& fs : s.frames) {
@@ -397,8 +428,9 @@ Model ModelBuilder::build() const {
       }
     shortcut.identity_rotation = m.placements_[j].linear() == Eigen::Matrix3d::Identity();
     shortcut.zero_offset = m.placements_[j].translation() == Eigen::Vector3d::Zero();
+    shortcut.floating_axis = floating_axis[j];
     m.joint_shortcuts_.push_back(shortcut);
-    if (m.joint_types_[j] == ElementaryJointType::Revolute)
+    if (m.joint_types_[j] == ElementaryJointType::Revolute && floating_axis[j] < 0)
       m.revolute_joints_.push_back(static_cast<int>(j));
   }
   for (const Frame& f : m.frames_)

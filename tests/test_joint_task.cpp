@@ -29,7 +29,19 @@ void expectValueAndJacobian(const wbik::Model& model, const std::vector<std::str
 TEST(JointTask, ValueIsTheCoordinatesAndJacobianMatchesFiniteDifferences) {
   // The coordinate r_elbow also drives the mimic joint r_wrist: the value must be q, not the
   // mimic's position.
-  expectValueAndJacobian(wbik_test::smallTree(), {"r_elbow", "waist", "l_slide", "base_rz"});
+  expectValueAndJacobian(wbik_test::smallTree(), {"r_elbow", "waist", "l_slide"});
+}
+
+TEST(JointTask, AFloatingJointsCoordinateIsRefusedWithAHint) {
+  // x, y, z, qx, ... of a floating base are no scalar coordinates a joint task could hold.
+  for (const char* name : {"base_x", "base_qw"}) {
+    try {
+      JointTask task(wbik_test::smallTree(), {"waist", name});
+      ADD_FAILURE() << name << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("PoseTask"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(JointTask, ValueIsTheCoordinatesAndJacobianMatchesFiniteDifferencesOnAsimo) {
@@ -41,16 +53,22 @@ TEST(JointTask, ValueIsTheCoordinatesAndJacobianMatchesFiniteDifferencesOnAsimo)
 
 TEST(JointTask, WholeBodyPostureCoversEveryCoordinateInOrder) {
   const wbik::Model& model = wbik_test::smallTree();
+  // Every coordinate but the floating base's 7 (6 velocity columns), which come first here.
   JointTask task(model);
-  ASSERT_EQ(task.dim(), model.nq());
-  for (int i = 0; i < model.nq(); ++i)
-    EXPECT_EQ(task.coordinates()[std::size_t(i)], i);
+  ASSERT_EQ(task.dim(), model.nq() - 7);
+  ASSERT_EQ(model.nv(), model.nq() - 1);
+  for (int i = 0; i < task.dim(); ++i) {
+    EXPECT_EQ(task.coordinates()[std::size_t(i)], i + 7);
+    EXPECT_EQ(task.columns()[std::size_t(i)], i + 6);
+  }
   wbik::Data data(model);
   std::mt19937 rng(59);
   const Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
   const Eigen::MatrixXd J = wbik_test::evaluate(model, data, task, q);
-  EXPECT_EQ(J, Eigen::MatrixXd::Identity(model.nq(), model.nv()));
-  EXPECT_LT((task.value() - q).cwiseAbs().maxCoeff(), 1e-14);
+  Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(task.dim(), model.nv());
+  expected.rightCols(task.dim()).setIdentity();
+  EXPECT_EQ(J, expected);
+  EXPECT_LT((task.value() - q.tail(task.dim())).cwiseAbs().maxCoeff(), 1e-14);
 }
 
 TEST(JointTask, ErrorIsCommandMinusValue) {
@@ -70,12 +88,12 @@ TEST(JointTask, ErrorIsCommandMinusValue) {
 TEST(JointTask, PseudoInverseLoopReachesTargets) {
   std::mt19937 rng(67);
   const wbik::Model& model = wbik_test::smallTree();
-  JointTask task(model, {"r_elbow", "l_slide", "base_tx", "waist"});
+  JointTask task(model, {"r_elbow", "l_slide", "l_shoulder", "waist"});
   for (int trial = 0; trial < 10; ++trial) {
     const Eigen::VectorXd target = wbik_test::randomConfiguration(model, rng);
     task.setReference(
         Eigen::Vector4d(target[model.dofIndex("r_elbow")], target[model.dofIndex("l_slide")],
-                        target[model.dofIndex("base_tx")], target[model.dofIndex("waist")]));
+                        target[model.dofIndex("l_shoulder")], target[model.dofIndex("waist")]));
     task.resetCommand();
     Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
     const Eigen::VectorXd start = q;

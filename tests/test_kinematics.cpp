@@ -325,14 +325,15 @@ TEST(ForwardKinematics, TinyOriginRotationsAreNotTakenForIdentity) {
   }
 }
 
-TEST(ForwardKinematics, FloatingJointIsTranslationThenZyxEulerAngles) {
+TEST(ForwardKinematics, FloatingJointIsAPositionAndAUnitQuaternion) {
   const Isometry3d origin = pose(Vector3d(0.1, 0.2, 0.8), rpy(0.1, -0.2, 0.3));
   wbik::ModelBuilder b;
   b.addLink({"world"}).addLink({"body"});
   b.addJoint(joint("free", JointType::Floating, "world", "body", origin));
   b.addFrame("marker", "body", translation(0.1, -0.2, 0.3));
   const wbik::Model model = b.build();
-  ASSERT_EQ(model.nq(), 6);
+  ASSERT_EQ(model.nq(), 7);
+  ASSERT_EQ(model.nv(), 6);
   wbik::Data data(model);
   std::mt19937 rng(17);
   for (int k = 0; k < 50; ++k) {
@@ -341,12 +342,40 @@ TEST(ForwardKinematics, FloatingJointIsTranslationThenZyxEulerAngles) {
     auto coordinate = [&](const char* suffix) {
       return q[model.dofIndex(std::string("free_") + suffix)];
     };
-    const Isometry3d body =
-        origin * translation(coordinate("tx"), coordinate("ty"), coordinate("tz")) *
-        pose(Vector3d::Zero(), rpy(coordinate("rx"), coordinate("ry"), coordinate("rz")));
+    // Independently: the rotation matrix of the unit quaternion (w, x, y, z) written out.
+    const double w = coordinate("qw"), x = coordinate("qx"), y = coordinate("qy"),
+                 z = coordinate("qz");
+    ASSERT_NEAR(w * w + x * x + y * y + z * z, 1.0, 1e-12);
+    Matrix3d R;
+    R << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),  //
+        2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),   //
+        2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
+    const Isometry3d body = origin *
+                            translation(coordinate("x"), coordinate("y"), coordinate("z")) *
+                            pose(Vector3d::Zero(), R);
     expectPoseNear(framePose(model, data, "body"), body, kHandTolerance, "body");
     expectPoseNear(framePose(model, data, "marker"), body * translation(0.1, -0.2, 0.3),
                    kHandTolerance, "marker");
+  }
+}
+
+TEST(ForwardKinematics, FloatingJointNormalisesItsQuaternion) {
+  // q and 3.7 q (and -q) are the same rotation: forward kinematics reads the direction only.
+  const Isometry3d origin = pose(Vector3d(0.1, 0.2, 0.8), rpy(0.1, -0.2, 0.3));
+  wbik::ModelBuilder b;
+  b.addLink({"world"}).addLink({"body"});
+  b.addJoint(joint("free", JointType::Floating, "world", "body", origin));
+  const wbik::Model model = b.build();
+  wbik::Data data(model);
+  std::mt19937 rng(23);
+  Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
+  wbik::forwardKinematics(model, data, q);
+  const Isometry3d unit = framePose(model, data, "body");
+  for (double scale : {3.7, -1.0, 0.01}) {
+    Eigen::VectorXd scaled = q;
+    scaled.tail<4>() *= scale;
+    wbik::forwardKinematics(model, data, scaled);
+    expectPoseNear(framePose(model, data, "body"), unit, 1e-12, "scaled quaternion");
   }
 }
 
@@ -646,7 +675,7 @@ void expectJacobiansMatchFiniteDifferences(const wbik::Model& model, unsigned se
         out.segment<3>(18) = T * offset - scratch.frame_pose[ug] * other_offset;
         return out;
       };
-      const Eigen::MatrixXd fd = wbik_test::finiteDifferenceJacobian(kinematics, q);
+      const Eigen::MatrixXd fd = wbik_test::manifoldFiniteDifferenceJacobian(model, kinematics, q);
 
       Jp.setConstant(nan);
       Jr.setConstant(nan);
@@ -715,34 +744,64 @@ TEST(Jacobians, SerialChainOfRevoluteContinuousFixedAndPrismaticJoints) {
   expectJacobiansMatchFiniteDifferences(serialChainModel(), 101);
 }
 
-TEST(Jacobians, FloatingBaseWithEulerAngles) {
+TEST(Jacobians, FloatingBaseOnTheManifold) {
   expectJacobiansMatchFiniteDifferences(floatingBaseModel(), 102);
 }
 
-TEST(Jacobians, FloatingBaseNearTheEulerSingularity) {
-  // At pitch +-pi/2 the Euler-angle Jacobian loses rank; it must still be the exact derivative.
+// A base rotation (x, y, z, w of the quaternion) put into q.
+void setBaseRotation(const wbik::Model& model, Eigen::VectorXd& q, const Eigen::Quaterniond& r) {
+  q[model.dofIndex("free_qx")] = r.x();
+  q[model.dofIndex("free_qy")] = r.y();
+  q[model.dofIndex("free_qz")] = r.z();
+  q[model.dofIndex("free_qw")] = r.w();
+}
+
+TEST(Jacobians, FloatingBaseHasNoSingularityAtPitchNinetyDegrees) {
+  // An Euler-angle base loses a rotation direction at pitch +-pi/2; the base-frame twist does
+  // not: its three angular columns stay orthonormal there, at the identity and near pi, and the
+  // Jacobian is the derivative on the manifold.
   const wbik::Model model = floatingBaseModel();
   wbik::Data data(model), scratch(model);
-  Eigen::Matrix3Xd J(3, model.nv());
+  Eigen::Matrix3Xd Jr(3, model.nv()), Jp(3, model.nv());
   std::mt19937 rng(103);
-  for (double pitch : {kPi / 2, -kPi / 2}) {
+  const int hand = model.frameIndex("hand");
+  const std::size_t uh = static_cast<std::size_t>(hand);
+  std::vector<Eigen::Quaterniond> rotations;
+  for (double pitch : {kPi / 2, -kPi / 2})
+    for (double yaw : {0.0, 0.7})
+      rotations.emplace_back(Eigen::AngleAxisd(yaw, Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(pitch, Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(0.3, Vector3d::UnitX()));
+  rotations.push_back(Eigen::Quaterniond::Identity());
+  rotations.emplace_back(Eigen::AngleAxisd(1e-9, Vector3d(1, 2, 3).normalized()));
+  rotations.emplace_back(Eigen::AngleAxisd(kPi, Vector3d(1, -2, 0.5).normalized()));
+  rotations.emplace_back(Eigen::AngleAxisd(kPi - 1e-9, Vector3d(0.3, 1, -2).normalized()));
+  for (const Eigen::Quaterniond& r : rotations) {
     Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
-    q[model.dofIndex("free_ry")] = pitch;
+    setBaseRotation(model, q, r);
     wbik::forwardKinematics(model, data, q);
-    const int hand = model.frameIndex("hand");
-    const Matrix3d R0 = data.frame_pose[static_cast<std::size_t>(hand)].linear();
-    wbik::rotationJacobian(model, data, hand, J);
-    const Eigen::MatrixXd fd = wbik_test::finiteDifferenceJacobian(
+    const Matrix3d R0 = data.frame_pose[uh].linear();
+    wbik::rotationJacobian(model, data, hand, Jr);
+    wbik::pointJacobian(model, data, hand, Vector3d(0.05, -0.02, 0.1), Jp);
+    const Eigen::MatrixXd fd = wbik_test::manifoldFiniteDifferenceJacobian(
+        model,
         [&](const Eigen::VectorXd& x) {
           wbik::forwardKinematics(model, scratch, x);
-          return Eigen::VectorXd(rotationVector(
-              scratch.frame_pose[static_cast<std::size_t>(hand)].linear() * R0.transpose()));
+          Eigen::VectorXd out(6);
+          out.head<3>() = rotationVector(scratch.frame_pose[uh].linear() * R0.transpose());
+          out.tail<3>() = scratch.frame_pose[uh] * Vector3d(0.05, -0.02, 0.1);
+          return out;
         },
         q);
-    EXPECT_LT(maxAbs(J - fd), kFiniteDifferenceTolerance);
-    // Yaw and roll axes are parallel there.
-    const Vector3d yaw = J.col(model.dofIndex("free_rz")), roll = J.col(model.dofIndex("free_rx"));
-    EXPECT_NEAR(yaw.cross(roll).norm(), 0.0, 1e-12);
+    EXPECT_LT(maxAbs(Jr - fd.topRows(3)), kFiniteDifferenceTolerance);
+    EXPECT_LT(maxAbs(Jp - fd.bottomRows(3)), kFiniteDifferenceTolerance);
+    const Matrix3d angular = Jr.middleCols<3>(model.velocityIndex("free_wx"));
+    EXPECT_LT(maxAbs(angular.transpose() * angular - Matrix3d::Identity()), 1e-12);
+    // The base columns are the base frame's axes: the world orientation of the base link.
+    const Matrix3d base = framePose(model, data, "torso").linear();
+    EXPECT_LT(maxAbs(angular - base), 1e-12);
+    const Matrix3d linear = Jp.middleCols<3>(model.velocityIndex("free_vx"));
+    EXPECT_LT(maxAbs(linear - base), 1e-12);
   }
 }
 
@@ -760,7 +819,8 @@ TEST(Jacobians, MimicJointsInAnotherBranchThanTheirMaster) {
 
 TEST(Jacobians, EveryJointTypeLoadedFromUrdf) {
   const wbik::Model model = wbik::loadUrdfString(kEveryJointTypeUrdf);
-  ASSERT_EQ(model.nq(), 6 + 3 + 1 + 1 + 1);
+  ASSERT_EQ(model.nq(), 7 + 3 + 1 + 1 + 1);
+  ASSERT_EQ(model.nv(), 6 + 3 + 1 + 1 + 1);
   expectJacobiansMatchFiniteDifferences(model, 107);
 }
 
@@ -774,7 +834,8 @@ TEST(Jacobians, AsimoModelOnAnExtraFloatingRoot) {
   wbik::UrdfOptions options;
   options.root_joint = wbik::RootJoint::Floating;
   const wbik::Model model = wbik::loadUrdfFile(wbik_test::modelPath("asimo21.urdf"), options);
-  ASSERT_EQ(model.nq(), 27);
+  ASSERT_EQ(model.nq(), 28);
+  ASSERT_EQ(model.nv(), 27);
   expectJacobiansMatchFiniteDifferences(model, 111);
 }
 

@@ -110,8 +110,9 @@ bool contains(const std::string& text, const std::string& part) {
 
 TEST(Model, CountsCoordinatesJointsAndFrames) {
   const wbik::Model model = humanoid();
-  // Floating 6 + waist + neck + left shoulder; the mimic and the fixed joint are no coordinates.
-  EXPECT_EQ(model.nq(), 9);
+  // Floating 7 (6 velocities) + waist + neck + left shoulder; the mimic and the fixed joint are
+  // no coordinates.
+  EXPECT_EQ(model.nq(), 10);
   EXPECT_EQ(model.nv(), 9);
   // Elementary joints: the floating joint's 6, waist, neck, both shoulders; the fixed one folded.
   EXPECT_EQ(model.numJoints(), 10);
@@ -133,11 +134,9 @@ TEST(Model, LooksUpFramesCoordinatesAndJointsByName) {
   for (const char* name : {"pelvis", "camera"})
     EXPECT_EQ(model.frame(model.frameIndex(name)).type, wbik::FrameType::Body) << name;
 
-  const std::vector<std::string> coordinates = {"base_tx", "base_ty", "base_tz",
-                                                "base_rz", "base_ry", "base_rx",
-                                                "waist",   "neck",    "l_shoulder"};
   std::vector<bool> seen(static_cast<std::size_t>(model.nq()), false);
-  for (const std::string& name : coordinates) {
+  for (const char* name : {"base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw",
+                           "waist", "neck", "l_shoulder"}) {
     ASSERT_TRUE(model.hasDof(name)) << name;
     const int i = model.dofIndex(name);
     EXPECT_EQ(model.dofNames()[static_cast<std::size_t>(i)], name);
@@ -147,7 +146,12 @@ TEST(Model, LooksUpFramesCoordinatesAndJointsByName) {
   EXPECT_FALSE(model.hasDof("r_shoulder")) << "a mimic joint is not a coordinate";
   EXPECT_FALSE(model.hasDof("camera_mount"));
 
-  for (const std::string& name : coordinates)
+  // One elementary joint per velocity coordinate, named like it.
+  const std::vector<std::string> velocities = {"base_vx", "base_vy", "base_vz",
+                                               "base_wx", "base_wy", "base_wz",
+                                               "waist",   "neck",    "l_shoulder"};
+  EXPECT_EQ(model.velocityNames(), velocities);
+  for (const std::string& name : velocities)
     EXPECT_EQ(model.jointNames()[static_cast<std::size_t>(model.jointIndex(name))], name);
   EXPECT_EQ(model.jointNames()[static_cast<std::size_t>(model.jointIndex("r_shoulder"))],
             "r_shoulder");
@@ -224,13 +228,13 @@ TEST(Model, ParentIndicesAreTopologicalAndFollowTheTree) {
     const int p = parents[static_cast<std::size_t>(model.jointIndex(name))];
     return p < 0 ? std::string("<world>") : model.jointNames()[static_cast<std::size_t>(p)];
   };
-  EXPECT_EQ(parentOf("base_tx"), "<world>");
-  EXPECT_EQ(parentOf("base_ty"), "base_tx");
-  EXPECT_EQ(parentOf("base_tz"), "base_ty");
-  EXPECT_EQ(parentOf("base_rz"), "base_tz");
-  EXPECT_EQ(parentOf("base_ry"), "base_rz");
-  EXPECT_EQ(parentOf("base_rx"), "base_ry");
-  EXPECT_EQ(parentOf("waist"), "base_rx");
+  EXPECT_EQ(parentOf("base_vx"), "<world>");
+  EXPECT_EQ(parentOf("base_vy"), "base_vx");
+  EXPECT_EQ(parentOf("base_vz"), "base_vy");
+  EXPECT_EQ(parentOf("base_wx"), "base_vz");
+  EXPECT_EQ(parentOf("base_wy"), "base_wx");
+  EXPECT_EQ(parentOf("base_wz"), "base_wy");
+  EXPECT_EQ(parentOf("waist"), "base_wz");
   EXPECT_EQ(parentOf("neck"), "waist");
   EXPECT_EQ(parentOf("l_shoulder"), "waist");
   EXPECT_EQ(parentOf("r_shoulder"), "waist");
@@ -240,7 +244,7 @@ TEST(Model, ParentIndicesAreTopologicalAndFollowTheTree) {
     return p < 0 ? std::string("<world>") : model.jointNames()[static_cast<std::size_t>(p)];
   };
   EXPECT_EQ(frameJoint("world"), "<world>");
-  EXPECT_EQ(frameJoint("pelvis"), "base_rx");
+  EXPECT_EQ(frameJoint("pelvis"), "base_wz");
   EXPECT_EQ(frameJoint("torso"), "waist");
   EXPECT_EQ(frameJoint("camera"), "neck") << "the fixed joint folds the camera onto the neck";
   EXPECT_EQ(frameJoint("eye"), "neck");
@@ -258,8 +262,10 @@ TEST(Model, MimicJointsShareTheirMastersCoordinate) {
   const wbik::Model model = humanoid();
   const std::size_t mimic = static_cast<std::size_t>(model.jointIndex("r_shoulder"));
   const std::size_t master = static_cast<std::size_t>(model.jointIndex("l_shoulder"));
-  EXPECT_EQ(model.jointDofs()[mimic], model.dofIndex("l_shoulder"));
-  EXPECT_EQ(model.jointDofs()[master], model.dofIndex("l_shoulder"));
+  EXPECT_EQ(model.jointDofs()[mimic], model.velocityIndex("l_shoulder"));
+  EXPECT_EQ(model.jointDofs()[master], model.velocityIndex("l_shoulder"));
+  EXPECT_EQ(model.jointPositionIndices()[mimic], model.dofIndex("l_shoulder"));
+  EXPECT_EQ(model.jointPositionIndices()[master], model.dofIndex("l_shoulder"));
   EXPECT_EQ(model.mimicMultipliers()[mimic], -1.0);
   EXPECT_EQ(model.mimicOffsets()[mimic], 0.3);
   EXPECT_EQ(model.mimicMultipliers()[master], 1.0);
@@ -285,7 +291,7 @@ TEST(Model, LimitsAndBoundedness) {
   EXPECT_EQ(model.upperLimits()[shoulder], 0.5);
   EXPECT_TRUE(model.bounded()[static_cast<std::size_t>(waist)]);
   EXPECT_TRUE(model.bounded()[static_cast<std::size_t>(shoulder)]);
-  for (const char* name : {"neck", "base_tx", "base_rz"}) {
+  for (const char* name : {"neck", "base_x", "base_qz"}) {
     const int i = model.dofIndex(name);
     EXPECT_FALSE(model.bounded()[static_cast<std::size_t>(i)]) << name;
     EXPECT_TRUE(std::isinf(model.lowerLimits()[i]) && model.lowerLimits()[i] < 0) << name;
@@ -298,7 +304,8 @@ TEST(Model, ZeroPointsDefaultToTheMiddleOfTheRange) {
   for (int i = 0; i < model.nq(); ++i) {
     const double expected = model.bounded()[static_cast<std::size_t>(i)]
                                 ? 0.5 * (model.lowerLimits()[i] + model.upperLimits()[i])
-                                : 0.0;
+                            : model.dofNames()[static_cast<std::size_t>(i)] == "base_qw" ? 1.0
+                                                                                         : 0.0;
     EXPECT_EQ(model.zeroPoints()[i], expected) << model.dofNames()[static_cast<std::size_t>(i)];
   }
   EXPECT_EQ(model.zeroPoints()[model.dofIndex("waist")], 0.25);
@@ -407,15 +414,20 @@ TEST(Model, AsimoModelIsConsistentWithItsDescription) {
 }
 
 TEST(Model, RevoluteJointsAreExactlyTheRevoluteElementaryJoints) {
+  // Those that need a sine and cosine: not a floating joint's rotations (its pose comes from the
+  // quaternion).
   for (const wbik::Model& model : {humanoid(), wbik_test::asimo()}) {
     std::vector<int> expected;
     for (int j = 0; j < model.numJoints(); ++j)
-      if (model.jointTypes()[static_cast<std::size_t>(j)] == wbik::ElementaryJointType::Revolute)
+      if (model.jointTypes()[static_cast<std::size_t>(j)] == wbik::ElementaryJointType::Revolute &&
+          model.jointShortcuts()[static_cast<std::size_t>(j)].floating_axis < 0)
         expected.push_back(j);
     EXPECT_EQ(model.revoluteJoints(), expected);
   }
   // ASIMO: 21 coordinates, 5 of them prismatic (heel x, y and the upper body's x, y, z).
   EXPECT_EQ(wbik_test::asimo().revoluteJoints().size(), 16u);
+  // The humanoid: waist, neck, both shoulders; its base's three rotations are not among them.
+  EXPECT_EQ(humanoid().revoluteJoints(), (std::vector<int>{6, 7, 8, 9}));
 }
 
 }  // namespace

@@ -251,26 +251,33 @@ TEST(UrdfJoints, FixedJointsAreFoldedIntoFramePlacements) {
                  1e-14);
 }
 
-TEST(UrdfJoints, FloatingExpandsToThreeTranslationsAndZyxEulerAngles) {
+TEST(UrdfJoints, FloatingIsAPositionAndAUnitQuaternionWithABodyFrameTwist) {
   const wbik::Model model = wbik::loadUrdfString(
       oneJoint("floating",
                "<origin xyz=\"0.1 0.2 0.3\" rpy=\"0.3 0.2 0.1\"/><limit effort=\"1\" "
                "velocity=\"7\"/>"));
-  ASSERT_EQ(model.nq(), 6);
+  ASSERT_EQ(model.nq(), 7);
+  ASSERT_EQ(model.nv(), 6);
   EXPECT_EQ(model.dofNames(),
-            (std::vector<std::string>{"j_tx", "j_ty", "j_tz", "j_rz", "j_ry", "j_rx"}));
-  for (int i = 0; i < 6; ++i) {
+            (std::vector<std::string>{"j_x", "j_y", "j_z", "j_qx", "j_qy", "j_qz", "j_qw"}));
+  EXPECT_EQ(model.velocityNames(),
+            (std::vector<std::string>{"j_vx", "j_vy", "j_vz", "j_wx", "j_wy", "j_wz"}));
+  for (int i = 0; i < 7; ++i) {
     EXPECT_FALSE(model.bounded()[static_cast<std::size_t>(i)]);
     EXPECT_EQ(model.lowerLimits()[i], -kInf);
     EXPECT_EQ(model.upperLimits()[i], kInf);
-    EXPECT_DOUBLE_EQ(model.velocityLimits()[i], 7.0);
-    EXPECT_EQ(model.zeroPoints()[i], 0.0);
+    EXPECT_EQ(model.zeroPoints()[i], i == 6 ? 1.0 : 0.0);
   }
-  Eigen::VectorXd q(6);
-  q << 0.5, -0.4, 1.2, 0.9, -0.7, 2.1;
+  for (int i = 0; i < 6; ++i)
+    EXPECT_DOUBLE_EQ(model.velocityLimits()[i], 7.0);
+  Eigen::VectorXd q(7);
+  const Eigen::Quaterniond r(Eigen::AngleAxisd(2.1, Eigen::Vector3d(0.3, -1, 0.4).normalized()));
+  q << 0.5, -0.4, 1.2, r.x(), r.y(), r.z(), r.w();
   const Eigen::Isometry3d origin = pose({0.1, 0.2, 0.3}, rpy(0.3, 0.2, 0.1));
-  expectPoseNear(framePose(model, q, "b"), origin * pose(q.head<3>(), rpy(q[5], q[4], q[3])),
-                 1e-14);
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.translation() = q.head<3>();
+  base.linear() = r.toRotationMatrix();
+  expectPoseNear(framePose(model, q, "b"), origin * base, 1e-14);
 }
 
 TEST(UrdfJoints, PlanarExpandsToTwoTranslationsInThePlaneAndARotationAboutItsNormal) {
@@ -466,14 +473,19 @@ TEST(UrdfOptions, FloatingRootJointAddsAWorldLink) {
   wbik::UrdfOptions options;
   options.root_joint = wbik::RootJoint::Floating;
   const wbik::Model model = wbik::loadUrdfString(xml, options);
-  ASSERT_EQ(model.nq(), 7);
+  ASSERT_EQ(model.nq(), 8);
+  ASSERT_EQ(model.nv(), 7);
   EXPECT_EQ(model.rootName(), "world");
   EXPECT_EQ(model.frameIndex("world"), 0);
-  EXPECT_EQ(model.dofNames(),
-            (std::vector<std::string>{"root_joint_tx", "root_joint_ty", "root_joint_tz",
-                                      "root_joint_rz", "root_joint_ry", "root_joint_rx", "j"}));
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
-  q << 1, 2, 3, 0.1, 0.2, 0.3, 0;
+  EXPECT_EQ(model.dofNames(), (std::vector<std::string>{
+                                  "root_joint_x", "root_joint_y", "root_joint_z", "root_joint_qx",
+                                  "root_joint_qy", "root_joint_qz", "root_joint_qw", "j"}));
+  EXPECT_EQ(model.velocityNames(),
+            (std::vector<std::string>{"root_joint_vx", "root_joint_vy", "root_joint_vz",
+                                      "root_joint_wx", "root_joint_wy", "root_joint_wz", "j"}));
+  const Eigen::Quaterniond r(rpy(0.3, 0.2, 0.1));
+  Eigen::VectorXd q(8);
+  q << 1, 2, 3, r.x(), r.y(), r.z(), r.w(), 0;
   expectPoseNear(framePose(model, q, "a"), pose({1, 2, 3}, rpy(0.3, 0.2, 0.1)), 1e-14);
 }
 
@@ -819,11 +831,13 @@ TEST(UrdfErrors, DuplicateNames) {
 }
 
 TEST(UrdfErrors, ExpandedCoordinateNamesMustNotClash) {
-  // The floating joint "base" names its first coordinate "base_tx", which is taken.
-  const std::string message =
-      loadError(robot(link("a") + link("b") + link("c") + joint("base", "floating", "a", "b") +
-                      joint("base_tx", "revolute", "b", "c", kLimit)));
-  EXPECT_CONTAINS(message, "'base_tx' is used twice");
+  // The floating joint "base" names its coordinates "base_x", ..., "base_vx", ..., all taken.
+  for (const char* taken : {"base_x", "base_qw", "base_vx", "base_wz"}) {
+    const std::string message =
+        loadError(robot(link("a") + link("b") + link("c") + joint("base", "floating", "a", "b") +
+                        joint(taken, "revolute", "b", "c", kLimit)));
+    EXPECT_CONTAINS(message, std::string("'") + taken + "' is used twice");
+  }
   wbik::UrdfOptions options;
   options.root_joint = wbik::RootJoint::Planar;
   options.root_joint_name = "j";
@@ -925,8 +939,8 @@ TEST(UrdfErrors, AFailedLoadLeavesTheOldModelIntact) {
   wbik::Model model = wbik::loadUrdfString(oneJoint("floating", ""));
   EXPECT_THROW(model = wbik::loadUrdfString(oneJoint("revolute", limit(1, -1, 1))),
                wbik::ModelError);
-  EXPECT_EQ(model.nq(), 6);
-  EXPECT_EQ(model.dofNames()[0], "j_tx");
+  EXPECT_EQ(model.nq(), 7);
+  EXPECT_EQ(model.dofNames()[0], "j_x");
 }
 
 // Cuts and corrupts a valid URDF at many places: each must load or give a ModelError, never crash
@@ -974,7 +988,7 @@ TEST(UrdfErrors, DamagedFilesNeverCrash) {
 
 struct CorpusEntry {
   int links;
-  int dof;              // movable coordinates, floating = 6, mimic joints included
+  int dof;              // velocity coordinates, floating = 6, mimic joints included
   int independent_dof;  // mimic joints not counted
   const char* root;
 };
@@ -1005,7 +1019,9 @@ TEST(UrdfCorpus, EveryFileLoadsWithTheDofCountOfSourcesMd) {
     testing::internal::CaptureStderr();
     const wbik::Model model = wbik::loadUrdfFile(path);
     EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
-    EXPECT_EQ(model.nq(), expected.independent_dof);
+    // A floating joint has one position coordinate more than velocity coordinates.
+    const int floating = file == "unitree_as2_floating.urdf" ? 1 : 0;
+    EXPECT_EQ(model.nq(), expected.independent_dof + floating);
     EXPECT_EQ(model.nv(), expected.independent_dof);
     EXPECT_EQ(model.numJoints(), expected.dof);
     EXPECT_EQ(model.numFrames(), expected.links);
@@ -1019,6 +1035,19 @@ TEST(UrdfCorpus, EveryFileLoadsWithTheDofCountOfSourcesMd) {
     for (const Eigen::Vector3d& axis : model.axes())
       EXPECT_NEAR(axis.norm(), 1.0, 1e-15);
   }
+}
+
+TEST(UrdfCorpus, UnitreeAs2FloatingHasNqEqualToNvPlusOne) {
+  if (!wbik_test::haveSharedUrdfs())
+    GTEST_SKIP() << "no URDF corpus at " << wbik_test::sharedUrdfDir();
+  const wbik::Model model =
+      wbik::loadUrdfFile(wbik_test::sharedUrdfDir() + "/unitree_as2_floating.urdf");
+  // 12 revolute joints and the floating base (SOURCES.md): 12 + 7 positions, 12 + 6 velocities.
+  EXPECT_EQ(model.nq(), 19);
+  EXPECT_EQ(model.nv(), 18);
+  EXPECT_EQ(model.floatingJoints().size(), 1u);
+  EXPECT_EQ(model.dofNames()[6], "floating_base_joint_qw");
+  EXPECT_EQ(model.velocityNames()[5], "floating_base_joint_wz");
 }
 
 TEST(UrdfCorpus, EveryUrdfInTheFolderIsInTheTable) {

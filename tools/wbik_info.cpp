@@ -61,7 +61,7 @@ std::vector<std::string> coordinatesOf(const wbik::Model& model, const wbik::Joi
   std::vector<std::string> names;
   if (joint.type == wbik::JointType::Fixed || joint.mimic) return names;
   if (joint.type == wbik::JointType::Floating)
-    for (const char* suffix : {"_tx", "_ty", "_tz", "_rz", "_ry", "_rx"})
+    for (const char* suffix : {"_x", "_y", "_z", "_qx", "_qy", "_qz", "_qw"})
       names.push_back(joint.name + suffix);
   else if (joint.type == wbik::JointType::Planar)
     for (const char* suffix : {"_tx", "_ty", "_rz"})
@@ -160,10 +160,11 @@ Json describe(const std::string& path, const wbik::Model& model) {
   for (const wbik::JointSpec& joint : spec.joints) {
     if (!joint.mimic) continue;
     const std::size_t e = static_cast<std::size_t>(model.jointIndex(joint.name));
-    mimics.push_back({{"joint", joint.name},
-                      {"leader", model.dofNames()[static_cast<std::size_t>(model.jointDofs()[e])]},
-                      {"multiplier", model.mimicMultipliers()[e]},
-                      {"offset", model.mimicOffsets()[e]}});
+    mimics.push_back(
+        {{"joint", joint.name},
+         {"leader", model.dofNames()[static_cast<std::size_t>(model.jointPositionIndices()[e])]},
+         {"multiplier", model.mimicMultipliers()[e]},
+         {"offset", model.mimicOffsets()[e]}});
   }
   info["joints"] = joints;
   info["mimic"] = mimics;
@@ -171,12 +172,15 @@ Json describe(const std::string& path, const wbik::Model& model) {
   Json coordinates = Json::array();
   for (int i = 0; i < model.nq(); ++i) {
     const std::size_t u = static_cast<std::size_t>(i);
+    // A floating joint's position coordinates have no velocity coordinate of their own.
+    const int v = model.velocityIndexOfPosition()[u];
     coordinates.push_back({{"index", i},
                            {"name", model.dofNames()[u]},
+                           {"velocity_index", v >= 0 ? Json(v) : Json(nullptr)},
                            {"bounded", static_cast<bool>(model.bounded()[u])},
                            {"lower", limit(model.lowerLimits()[i])},
                            {"upper", limit(model.upperLimits()[i])},
-                           {"velocity", limit(model.velocityLimits()[i])},
+                           {"velocity", v >= 0 ? limit(model.velocityLimits()[v]) : Json(nullptr)},
                            {"zero_point", model.zeroPoints()[i]}});
   }
   info["coordinates"] = coordinates;
@@ -208,6 +212,7 @@ Json describe(const std::string& path, const wbik::Model& model) {
   info["counts"] = {{"links", spec.links.size()},
                     {"joints", spec.joints.size()},
                     {"coordinates", model.nq()},
+                    {"velocity_coordinates", model.nv()},
                     {"elementary_joints", model.numJoints()},
                     {"mimic_joints", mimics.size()},
                     {"frames", model.numFrames()},
@@ -241,8 +246,9 @@ void printText(const Json& info, std::ostream& out) {
   const Json& n = info["counts"];
   out << "model " << info["name"].get<std::string>() << " (" << info["source"].get<std::string>()
       << "): " << n["links"] << " links, " << n["joints"] << " joints, " << n["coordinates"]
-      << " coordinates, " << n["mimic_joints"] << " mimic joints, " << n["frames"]
-      << " frames, total mass " << number(info["total_mass"]) << " kg\n";
+      << " coordinates (" << n["velocity_coordinates"] << " velocities), " << n["mimic_joints"]
+      << " mimic joints, " << n["frames"] << " frames, total mass " << number(info["total_mass"])
+      << " kg\n";
 
   out << "\ntree (joint [type] -> child link):\n" << info["root"].get<std::string>() << '\n';
   printTree(info["tree"], "", out);

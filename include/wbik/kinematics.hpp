@@ -51,7 +51,7 @@ namespace detail {
 inline void updateJointPositions(const Model& model, Data& data,
                                  const Eigen::Ref<const Eigen::VectorXd>& q,
                                  const std::vector<int>& revolute) {
-  const auto& dofs = model.jointDofs();
+  const auto& dofs = model.jointPositionIndices();
   const auto& multipliers = model.mimicMultipliers();
   const auto& offsets = model.mimicOffsets();
   const int n = model.numJoints();
@@ -124,6 +124,30 @@ inline void applyJointMotion(const Model& model, Data& data, int j, const Eigen:
   }
 }
 
+/// The six joints of a floating joint: the first composes the base pose (q[i .. i + 7): position
+/// and unit quaternion x, y, z, w) onto its placement, the others copy it; the axis of joint k is
+/// the base frame's axis k mod 3, so that the six Jacobian columns are the base-frame twist's.
+/// The quaternion is normalised here, so that a q whose quaternion drifted still gives a rotation.
+inline void updateFloatingJoint(const Model& model, Data& data,
+                                const Eigen::Ref<const Eigen::VectorXd>& q, int j, int axis) {
+  const std::size_t u = static_cast<std::size_t>(j);
+  Eigen::Matrix4d& T = data.joint_pose[u].matrix();
+  if (axis == 0) {
+    const int i = model.jointPositionIndices()[u];
+    Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+    base.linear() =
+        Eigen::Quaterniond(q[i + 6], q[i + 3], q[i + 4], q[i + 5]).normalized().toRotationMatrix();
+    base.translation() = q.segment<3>(i);
+    const int p = model.parents()[u];
+    Eigen::Matrix4d before = model.placements()[u].matrix();
+    if (p >= 0) before = data.joint_pose[static_cast<std::size_t>(p)].matrix() * before;
+    T.noalias() = before * base.matrix();
+  } else {
+    T = data.joint_pose[u - 1].matrix();
+  }
+  data.joint_axis[u] = T.col(axis % 3).head<3>();
+}
+
 /// World pose and axis of joint j from its parent's pose and its position (already updated). The
 /// model's shortcuts skip the parts of T_parent P_j that are trivial; in the common URDF case
 /// (no rotation in the placement) the parent's rotation is turned straight into the joint's.
@@ -149,6 +173,16 @@ inline void updateJoint(const Model& model, Data& data, int j) {
   }
   composeColumns(parent, placement, false, shortcut.zero_offset, T);
   applyJointMotion(model, data, j, T);
+}
+
+/// updateJoint, or updateFloatingJoint for the joints of a floating joint.
+inline void updateJointFromQ(const Model& model, Data& data,
+                             const Eigen::Ref<const Eigen::VectorXd>& q, int j) {
+  const int axis = model.jointShortcuts()[static_cast<std::size_t>(j)].floating_axis;
+  if (axis >= 0)
+    updateFloatingJoint(model, data, q, j, axis);
+  else
+    updateJoint(model, data, j);
 }
 
 /// World pose of frame f from its parent joint's pose (already updated).
@@ -182,7 +216,7 @@ inline bool forwardKinematics(const Model& model, Data& data,
   if (!data.isFor(model) || q.size() != model.nq()) return false;
   detail::updateJointPositions(model, data, q, model.revoluteJoints());
   for (int j = 0; j < model.numJoints(); ++j)
-    detail::updateJoint(model, data, j);
+    detail::updateJointFromQ(model, data, q, j);
   for (int f = 0; f < model.numFrames(); ++f)
     detail::updateFrame(model, data, f);
   return true;
@@ -223,7 +257,8 @@ class KinematicSubset {
     for (int f = 0; f < model.numFrames(); ++f)
       if (frame_used[static_cast<std::size_t>(f)]) frames_.push_back(f);
     for (int j : joints_)
-      if (model.jointTypes()[static_cast<std::size_t>(j)] == ElementaryJointType::Revolute)
+      if (model.jointTypes()[static_cast<std::size_t>(j)] == ElementaryJointType::Revolute &&
+          model.jointShortcuts()[static_cast<std::size_t>(j)].floating_axis < 0)
         revolute_joints_.push_back(j);
   }
   /// Joint indices in topological order (each after its parent) and frame indices, ascending.
@@ -248,7 +283,7 @@ inline bool forwardKinematics(const Model& model, Data& data,
   if (!data.isFor(model) || subset.modelId() != model.id() || q.size() != model.nq()) return false;
   detail::updateJointPositions(model, data, q, subset.revoluteJoints());
   for (int j : subset.joints())
-    detail::updateJoint(model, data, j);
+    detail::updateJointFromQ(model, data, q, j);
   for (int f : subset.frames())
     detail::updateFrame(model, data, f);
   return true;

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "wbik/configuration_space.hpp"
 #include "wbik/cost.hpp"
 #include "wbik/data.hpp"
 #include "wbik/detail/all_finite.hpp"
@@ -143,11 +144,11 @@ class Solver {
     capacity_ = m;
     inverse_weight_.resize(nv);
     for (int i = 0; i < nv; ++i) {
-      const std::size_t u = static_cast<std::size_t>(i);
       const bool prismatic = isPrismatic(i);
-      inverse_weight_[i] = model.bounded()[u] ? model.upperLimits()[i] - model.lowerLimits()[i]
-                           : prismatic        ? options.unbounded_prismatic_range
-                                              : options.unbounded_revolute_range;
+      inverse_weight_[i] = model.velocityBounded(i)
+                               ? model.upperLimitOfVelocity(i) - model.lowerLimitOfVelocity(i)
+                           : prismatic ? options.unbounded_prismatic_range
+                                       : options.unbounded_revolute_range;
     }
     held_out_.assign(static_cast<std::size_t>(nv), false);
     for (ColumnSet* set : {&step_columns_, &solve_columns_}) {
@@ -163,6 +164,7 @@ class Solver {
     active_weight_.setZero(nv);
     clamp_lower_.setZero(nv);
     clamp_upper_.setZero(nv);
+    coordinates_.setZero(nv);
     updateActiveColumns();
     jacobian_.setZero(m, nv);
     system_.setZero((m + 1) * (m + 1));
@@ -200,11 +202,12 @@ class Solver {
 
   /// Coordinates the IK must not drive (the paper: the upper body's x and y, owned by the
   /// balance controller). Their velocity is an input of step(); their effect on the tasks is
-  /// compensated ("regarded as external disturbance", Section II.B).
+  /// compensated ("regarded as external disturbance", Section II.B). Names as
+  /// Model::velocityIndex() takes them (a floating joint's velocity names, e.g. "root_joint_vx").
   void setHeldOut(const std::vector<std::string>& dof_names) {
     std::vector<bool> held(static_cast<std::size_t>(model_.nv()), false);
     for (const std::string& name : dof_names)
-      held[static_cast<std::size_t>(model_.dofIndex(name))] = true;
+      held[static_cast<std::size_t>(model_.velocityIndex(name))] = true;
     held_out_ = held;
     bounds_.setHeldOut(held_out_);
     updateActiveColumns();
@@ -251,7 +254,8 @@ class Solver {
     SolverStatus status;
     const int nv = model_.nv();
     if (!data.isFor(model_)) return fail(status, StepCode::ForeignData);
-    if (q.size() != nv || !detail::allFinite(q.data(), nv))
+    if (q.size() != model_.nq() || !detail::allFinite(q.data(), model_.nq()) ||
+        !floatingRotationsValid(q))
       return fail(status, StepCode::InvalidConfiguration);
     if (!(dt > 0.0) || !std::isfinite(dt)) return fail(status, StepCode::InvalidTimeStep);
     if (held_out_velocity.size() != 0 &&
@@ -264,6 +268,18 @@ class Solver {
     for (int c : held_columns_) {
       held_velocity_[c] = held_out_velocity.size() ? held_out_velocity[c] : 0.0;
       moving_held |= held_velocity_[c] != 0.0;
+    }
+
+    // The joint limits and the checks below read one coordinate per velocity coordinate: q
+    // itself without a floating joint, else gathered (a floating joint's entries 0, unbounded).
+    const double* coordinates = q.data();
+    if (!model_.floatingJoints().empty()) {
+      const auto& position_of = model_.positionIndexOfVelocity();
+      for (int c = 0; c < nv; ++c) {
+        const int p = position_of[static_cast<std::size_t>(c)];
+        coordinates_[c] = p >= 0 ? q[p] : 0.0;
+      }
+      coordinates = coordinates_.data();
     }
 
     forwardKinematics(model_, data, q, kinematics_);
@@ -312,14 +328,14 @@ class Solver {
     // One pass covers q-dot and the cost gradient too: a non-finite entry of either reaches
     // q + dt q-dot (held-out entries of the gradient are not used). Checked before the limits,
     // which would otherwise clamp an infinite q-dot into its box.
-    if (!detail::allFiniteAfterStep(q.data(), qdot_.data(), dt, nv))
+    if (!detail::allFiniteAfterStep(coordinates, qdot_.data(), dt, nv))
       return reject(status,
                     gradientFinite() ? StepCode::NonFiniteVelocity : StepCode::InvalidGradient);
     // The joint limits: a check of the box when none is reached (then q-dot is eq. 2's as it
     // stands), the saturated solve otherwise.
-    if (!bounds_.computeAndCheck(q.data(), previous_qdot_.data(), dt, qdot_.data())) {
-      saturate(m, dt, q.data(), status);
-      if (!detail::allFiniteAfterStep(q.data(), qdot_.data(), dt, nv))
+    if (!bounds_.computeAndCheck(coordinates, previous_qdot_.data(), dt, qdot_.data())) {
+      saturate(m, dt, coordinates, status);
+      if (!detail::allFiniteAfterStep(coordinates, qdot_.data(), dt, nv))
         return reject(status, StepCode::NonFiniteVelocity);
     }
     tasks_.commit();
@@ -328,14 +344,26 @@ class Solver {
     // A safety net only: q-dot is inside the position look-ahead, so this clamp changes nothing
     // beyond rounding (tests/test_solver_limits.cpp checks q-dot itself). A coordinate that
     // started outside its range is not pulled in by it: it returns at its velocity limit.
-    if (options_.clamp_position) {
+    // Integration on the configuration space (integrate(): a floating joint moves by the
+    // exponential of its twist); without a floating joint it is q + dt q-dot, fused with the
+    // clamp.
+    if (options_.clamp_position && model_.floatingJoints().empty()) {
       for (int i = 0; i < nv; ++i) {
         const double next = q[i] + dt * qdot_[i];
         q[i] = std::min(std::max(next, std::min(clamp_lower_[i], q[i])),
                         std::max(clamp_upper_[i], q[i]));
       }
     } else {
-      q += dt * qdot_;
+      integrate(model_, q, qdot_, dt, q);
+      if (options_.clamp_position) {
+        const auto& position_of = model_.positionIndexOfVelocity();
+        for (int c = 0; c < nv; ++c) {
+          const int p = position_of[static_cast<std::size_t>(c)];
+          if (p < 0) continue;
+          q[p] = std::min(std::max(q[p], std::min(clamp_lower_[c], coordinates_[c])),
+                          std::max(clamp_upper_[c], coordinates_[c]));
+        }
+      }
     }
     return status;
   }
@@ -433,6 +461,16 @@ class Solver {
     return known ? KinematicSubset(model, frames) : KinematicSubset(model);
   }
 
+  // A floating joint's quaternion must be able to give a rotation (forward kinematics
+  // normalises it).
+  bool floatingRotationsValid(const Eigen::Ref<Eigen::VectorXd>& q) const {
+    for (int f : model_.floatingJoints()) {
+      const int i = model_.jointPositionIndices()[static_cast<std::size_t>(f)];
+      if (!(q.segment<4>(i + 3).squaredNorm() > 1e-12)) return false;
+    }
+    return true;
+  }
+
   bool isPrismatic(int dof) const {
     for (int j = 0; j < model_.numJoints(); ++j)
       if (model_.jointDofs()[static_cast<std::size_t>(j)] == dof)
@@ -486,9 +524,9 @@ class Solver {
         solve_columns_.packed.push_back(c);
         (written_[u] ? step_columns_.packed : step_columns_.gradient_only).push_back(c);
       }
-      const bool clamped = model_.bounded()[u] && !held;
-      clamp_lower_[c] = clamped ? model_.lowerLimits()[c] : -inf;
-      clamp_upper_[c] = clamped ? model_.upperLimits()[c] : inf;
+      const bool clamped = model_.velocityBounded(c) && !held;
+      clamp_lower_[c] = clamped ? model_.lowerLimitOfVelocity(c) : -inf;
+      clamp_upper_[c] = clamped ? model_.upperLimitOfVelocity(c) : inf;
     }
     for (ColumnSet* set : {&step_columns_, &solve_columns_}) {
       set->weight.resize(static_cast<Eigen::Index>(set->packed.size()));
@@ -689,6 +727,7 @@ class Solver {
   std::vector<int> held_columns_;
   std::vector<int> mimic_joints_;  // joints whose position is not their coordinate
   Eigen::VectorXd active_weight_, clamp_lower_, clamp_upper_;
+  Eigen::VectorXd coordinates_;  // q per velocity coordinate (models with a floating joint)
   JointVelocityBounds bounds_;
   SaturatedSolve saturated_;
   Eigen::MatrixXd jacobian_;

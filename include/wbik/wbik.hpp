@@ -7,6 +7,7 @@
 #include "wbik/collision/pair_search.hpp"
 #include "wbik/collision/shape.hpp"
 #include "wbik/collision_cost.hpp"
+#include "wbik/configuration_space.hpp"
 #include "wbik/cost.hpp"
 #include "wbik/data.hpp"
 #include "wbik/errors.hpp"

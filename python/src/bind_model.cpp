@@ -171,7 +171,8 @@ void bindModel(py::module_& m) {
       .def_readonly("axis_index", &JointShortcut::axis_index)
       .def_readonly("negative_axis", &JointShortcut::negative_axis)
       .def_readonly("identity_rotation", &JointShortcut::identity_rotation)
-      .def_readonly("zero_offset", &JointShortcut::zero_offset);
+      .def_readonly("zero_offset", &JointShortcut::zero_offset)
+      .def_readonly("floating_axis", &JointShortcut::floating_axis);
   py::class_<FrameShortcut>(m, "FrameShortcut")
       .def_readonly("identity_rotation", &FrameShortcut::identity_rotation)
       .def_readonly("zero_offset", &FrameShortcut::zero_offset);
@@ -211,7 +212,11 @@ void bindModel(py::module_& m) {
             return vectorArrayView(self.cast<const Model&>().axes(), self, false);
           },
           "(num_joints, 3) read-only view")
-      .def_property_readonly("joint_dofs", &Model::jointDofs)
+      .def_property_readonly("joint_dofs", &Model::jointDofs,
+                             "The velocity coordinate (Jacobian column) of each elementary joint.")
+      .def_property_readonly("joint_position_indices", &Model::jointPositionIndices,
+                             "The position coordinate (index into q) of each elementary joint.")
+      .def_property_readonly("floating_joints", &Model::floatingJoints)
       .def_property_readonly("mimic_multipliers", &Model::mimicMultipliers)
       .def_property_readonly("mimic_offsets", &Model::mimicOffsets)
       .def_property_readonly("joint_names", &Model::jointNames)
@@ -227,6 +232,9 @@ void bindModel(py::module_& m) {
       .def_property_readonly("zero_points", &Model::zeroPoints,
                              py::return_value_policy::reference_internal)
       .def_property_readonly("bounded", &Model::bounded)
+      .def_property_readonly("velocity_names", &Model::velocityNames)
+      .def_property_readonly("velocity_index_of_position", &Model::velocityIndexOfPosition)
+      .def_property_readonly("position_index_of_velocity", &Model::positionIndexOfVelocity)
       .def_property_readonly("frames", &Model::frames)
       .def_property_readonly("frame_shortcuts", &Model::frameShortcuts)
       .def(
@@ -241,7 +249,10 @@ void bindModel(py::module_& m) {
       .def("frame_names", &Model::frameNames)
       .def("frame_index", &Model::frameIndex, py::arg("name"),
            "Raises ModelError naming the nearest frames for an unknown name.")
-      .def("dof_index", &Model::dofIndex, py::arg("name"))
+      .def("dof_index", &Model::dofIndex, py::arg("name"),
+           "The position coordinate (index into q).")
+      .def("velocity_index", &Model::velocityIndex, py::arg("name"),
+           "The velocity coordinate (index into q-dot, Jacobian column).")
       .def("joint_index", &Model::jointIndex, py::arg("name"))
       .def("has_frame", &Model::hasFrame, py::arg("name"))
       .def("has_dof", &Model::hasDof, py::arg("name"))
@@ -251,7 +262,7 @@ void bindModel(py::module_& m) {
       .def_property_readonly("root_name", &Model::rootName)
       .def("__repr__", [](const Model& model) {
         return "Model(" + fieldRepr("name", model.spec().name) +
-               ", nq=" + std::to_string(model.nq()) +
+               ", nq=" + std::to_string(model.nq()) + ", nv=" + std::to_string(model.nv()) +
                ", num_joints=" + std::to_string(model.numJoints()) +
                ", num_frames=" + std::to_string(model.numFrames()) + ")";
       });
@@ -319,7 +330,50 @@ void bindModel(py::module_& m) {
       },
       py::arg("model"), py::arg("seed") = 0, py::arg("margin") = 0.0,
       "A configuration uniformly inside the limits, margin (a fraction of each range) away from "
-      "them, from std::mt19937_64(seed); unbounded coordinates in [-pi, pi].");
+      "them, from std::mt19937_64(seed); unbounded coordinates in [-pi, pi], a floating joint's "
+      "rotation uniform on SO(3).");
+
+  auto checkSizes = [](const Model& model, Eigen::Index nq, Eigen::Index nv) {
+    if (nq != model.nq() || nv != model.nv())
+      throw py::value_error("expected nq = " + std::to_string(model.nq()) +
+                            " and nv = " + std::to_string(model.nv()) + " entries, got " +
+                            std::to_string(nq) + " and " + std::to_string(nv));
+  };
+  m.def(
+      "integrate",
+      [checkSizes](const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                   const Eigen::Ref<const Eigen::VectorXd>& v, double dt) {
+        checkSizes(model, q.size(), v.size());
+        Eigen::VectorXd out(model.nq());
+        integrate(model, q, v, dt, out);
+        return out;
+      },
+      py::arg("model"), py::arg("q"), py::arg("v"), py::arg("dt") = 1.0,
+      "q (+) v dt: a floating joint by the SE(3) exponential of its body-frame twist, the other "
+      "coordinates by dt v.");
+  m.def(
+      "difference",
+      [checkSizes](const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q0,
+                   const Eigen::Ref<const Eigen::VectorXd>& q1) {
+        checkSizes(model, q0.size(), model.nv());
+        checkSizes(model, q1.size(), model.nv());
+        Eigen::VectorXd v(model.nv());
+        difference(model, q0, q1, v);
+        return v;
+      },
+      py::arg("model"), py::arg("q0"), py::arg("q1"),
+      "The velocity v (nv) with integrate(model, q0, v, 1) == q1.");
+  m.def(
+      "normalize",
+      [checkSizes](const Model& model, Eigen::Ref<Eigen::VectorXd> q) {
+        checkSizes(model, q.size(), model.nv());
+        if (!normalize(model, q))
+          throw py::value_error("a floating joint's quaternion is zero or not finite");
+      },
+      py::arg("model"), py::arg("q").noconvert(),
+      "Scales every floating joint's quaternion in q (a float64 numpy array) to unit length.");
+  m.def("neutral_configuration", &neutralConfiguration, py::arg("model"),
+        "Every coordinate 0, a floating joint's quaternion the identity.");
 }
 
 }  // namespace wbik::python

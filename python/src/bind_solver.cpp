@@ -97,7 +97,7 @@ double costValue(const Cost& cost, const Model& model, const Data& data,
                  const Eigen::Ref<const Eigen::VectorXd>& q) {
   checkCostModel(cost, model);
   checkData(model, data);
-  if (q.size() != model.nv()) throw py::value_error("q must have nv entries");
+  if (q.size() != model.nq()) throw py::value_error("q must have nq entries");
   return cost.value(model, data, q);
 }
 
@@ -105,7 +105,7 @@ Eigen::VectorXd costGradient(const Cost& cost, const Model& model, const Data& d
                              const Eigen::Ref<const Eigen::VectorXd>& q) {
   checkCostModel(cost, model);
   checkData(model, data);
-  if (q.size() != model.nv()) throw py::value_error("q must have nv entries");
+  if (q.size() != model.nq()) throw py::value_error("q must have nq entries");
   Eigen::VectorXd g(model.nv());
   cost.gradient(model, data, q, g);
   return g;
@@ -135,15 +135,15 @@ void bindSolver(py::module_& m) {
       .def(
           "value",
           [](const JointLimitCost& cost, const Eigen::Ref<const Eigen::VectorXd>& q) {
-            if (q.size() != cost.weights().size()) throw py::value_error("q must have nv entries");
+            if (q.size() != cost.nq()) throw py::value_error("q must have nq entries");
             return cost.value(q);
           },
           py::arg("q"), "H(q) of eq. 4")
       .def(
           "gradient",
           [](const JointLimitCost& cost, const Eigen::Ref<const Eigen::VectorXd>& q) {
-            if (q.size() != cost.weights().size()) throw py::value_error("q must have nv entries");
-            Eigen::VectorXd g(q.size());
+            if (q.size() != cost.nq()) throw py::value_error("q must have nq entries");
+            Eigen::VectorXd g(cost.weights().size());
             cost.gradient(q, g);
             return g;
           },

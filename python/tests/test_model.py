@@ -76,9 +76,20 @@ def test_loading_errors_name_the_file(tmp_path):
 def test_floating_root_and_parse(arm):
     spec = wbik.parse_urdf_string(ARM_URDF, wbik.UrdfOptions(wbik.RootJoint.FLOATING))
     model = wbik.ModelBuilder(spec).build()
-    assert model.nq == arm.nq + 6
-    assert model.bounded[:6] == [False] * 6
-    assert model.dof_names[0].startswith("root_joint")
+    assert model.nq == arm.nq + 7 and model.nv == arm.nv + 6
+    assert model.bounded[:7] == [False] * 7
+    assert model.dof_names[:7] == ["root_joint_" + c for c in ("x", "y", "z", "qx", "qy", "qz", "qw")]
+    assert model.velocity_names[:6] == ["root_joint_" + c for c in ("vx", "vy", "vz", "wx", "wy", "wz")]
+    assert model.velocity_index(arm.dof_names[0]) == 6 and model.dof_index(arm.dof_names[0]) == 7
+    q = wbik.random_configuration(model, seed=3)
+    v = np.linspace(-1.0, 1.0, model.nv)
+    q1 = wbik.integrate(model, q, v, 0.5)
+    assert abs(np.linalg.norm(q1[3:7]) - 1.0) < 1e-14
+    assert np.allclose(wbik.difference(model, q, q1), 0.5 * v, atol=1e-12)
+    q1[3:7] *= 3.0
+    wbik.normalize(model, q1)
+    assert abs(np.linalg.norm(q1[3:7]) - 1.0) < 1e-14
+    assert wbik.neutral_configuration(model)[6] == 1.0
     options = wbik.UrdfOptions()
     assert options.root_joint == wbik.RootJoint.NONE and "UrdfOptions(" in repr(options)
     assert wbik.parse_urdf_file(ASIMO).name == "asimo21"

@@ -125,7 +125,8 @@ inline Eigen::MatrixXd evaluate(const wbik::Model& model, wbik::Data& data, wbik
 inline double jacobianError(const wbik::Model& model, wbik::Task& task, const Eigen::VectorXd& q,
                             const std::function<Eigen::VectorXd()>& value) {
   wbik::Data data(model);
-  const Eigen::MatrixXd fd = finiteDifferenceJacobian(
+  const Eigen::MatrixXd fd = manifoldFiniteDifferenceJacobian(
+      model,
       [&](const Eigen::VectorXd& x) {
         evaluate(model, data, task, x);
         return value();
@@ -146,7 +147,7 @@ inline double maxJacobianError(const wbik::Model& model, wbik::Task& task,
   return worst;
 }
 
-/// The plain loop q += J^T (J J^T + 1e-9 I)^-1 e (full Newton steps: limiting the step was
+/// The plain loop q <- q (+) J^T (J J^T + 1e-9 I)^-1 e (full Newton steps: limiting the step was
 /// tried and stalls more often near singular arm poses); returns the final error norm and
 /// leaves the final q in `q`.
 inline double driveToTarget(const wbik::Model& model, wbik::Task& task, Eigen::VectorXd& q,
@@ -159,7 +160,8 @@ inline double driveToTarget(const wbik::Model& model, wbik::Task& task, Eigen::V
     wbik::forwardKinematics(model, data, q);
     task.update(model, data, J);
     task.error(e);
-    q += J.transpose() * (J * J.transpose() + damping).ldlt().solve(e);
+    const Eigen::VectorXd dq = J.transpose() * (J * J.transpose() + damping).ldlt().solve(e);
+    wbik::integrate(model, q, dq, 1.0, q);
   }
   wbik::forwardKinematics(model, data, q);
   task.update(model, data, J);

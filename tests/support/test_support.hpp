@@ -11,6 +11,7 @@
 #include <random>
 #include <string>
 
+#include "wbik/configuration_space.hpp"
 #include "wbik/data.hpp"
 #include "wbik/model.hpp"
 #include "wbik/random_configuration.hpp"
@@ -46,6 +47,24 @@ inline Eigen::MatrixXd finiteDifferenceJacobian(
     xp[i] += h;
     xm[i] -= h;
     J.col(i) = (f(xp) - f(xm)) / (2.0 * h);
+  }
+  return J;
+}
+
+/// Central finite-difference Jacobian on the configuration space: column i is
+/// (f(q (+) h e_i) - f(q (+) -h e_i)) / 2h with (+) wbik::integrate, for the nv velocity
+/// coordinates (for a model without floating joints the same as finiteDifferenceJacobian).
+inline Eigen::MatrixXd manifoldFiniteDifferenceJacobian(
+    const wbik::Model& model, const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
+    const Eigen::VectorXd& q, double h = 1e-6) {
+  const Eigen::VectorXd f0 = f(q);
+  Eigen::MatrixXd J(f0.size(), model.nv());
+  Eigen::VectorXd qp(model.nq()), qm(model.nq());
+  for (int i = 0; i < model.nv(); ++i) {
+    const Eigen::VectorXd e = Eigen::VectorXd::Unit(model.nv(), i);
+    wbik::integrate(model, q, e, h, qp);
+    wbik::integrate(model, q, e, -h, qm);
+    J.col(i) = (f(qp) - f(qm)) / (2.0 * h);
   }
   return J;
 }

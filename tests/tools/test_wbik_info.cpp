@@ -50,6 +50,7 @@ void checkAgainstModel(const std::string& path, std::size_t expected_mimics) {
   EXPECT_EQ(n.at("links").get<std::size_t>(), model.spec().links.size());
   EXPECT_EQ(n.at("joints").get<std::size_t>(), model.spec().joints.size());
   EXPECT_EQ(n.at("coordinates").get<int>(), model.nq());
+  EXPECT_EQ(n.at("velocity_coordinates").get<int>(), model.nv());
   EXPECT_EQ(n.at("elementary_joints").get<int>(), model.numJoints());
   EXPECT_EQ(n.at("frames").get<int>(), model.numFrames());
   EXPECT_EQ(n.at("mimic_joints").get<std::size_t>(), expected_mimics);
@@ -135,14 +136,18 @@ TEST(WbikInfo, PandaAgreesWithTheModelWithItsMimicFingerAndCollisionBoxes) {
   EXPECT_EQ(meshes, 9u);
 }
 
-TEST(WbikInfo, FloatingRootAddsSixCoordinates) {
+TEST(WbikInfo, FloatingRootAddsSevenPositionAndSixVelocityCoordinates) {
   const std::string path = std::string(WBIK_MODELS_DIR) + "/asimo21.urdf";
   const nlohmann::json fixed = nlohmann::json::parse(run("--json " + path).output);
   const ToolRun r = run("--json --root-joint floating " + path);
   ASSERT_EQ(r.status, 0) << r.output;
   const nlohmann::json floating = nlohmann::json::parse(r.output);
   EXPECT_EQ(floating["counts"]["coordinates"].get<int>(),
-            fixed["counts"]["coordinates"].get<int>() + 6);
+            fixed["counts"]["coordinates"].get<int>() + 7);
+  EXPECT_EQ(floating["counts"]["velocity_coordinates"].get<int>(),
+            fixed["counts"]["velocity_coordinates"].get<int>() + 6);
+  EXPECT_EQ(floating["coordinates"][6]["name"].get<std::string>(), "root_joint_qw");
+  EXPECT_TRUE(floating["coordinates"][6]["velocity_index"].is_null());
 }
 
 TEST(WbikInfo, BadInputFailsWithAMessage) {

@@ -67,6 +67,8 @@ class JointVelocityBounds {
     update();
   }
 
+  /// `q` here and below: the coordinates per velocity coordinate (q itself without a floating
+  /// joint; Solver gathers them otherwise), read only where a position limit applies.
   /// The box for a step of width dt from q, after a step of velocity previous_qdot (read only
   /// when acceleration limits are set). Held-out coordinates get (-inf, inf).
   void compute(const double* q, const double* previous_qdot, double dt) {
@@ -156,8 +158,8 @@ class JointVelocityBounds {
     for (int i = 0; i < model_.nv(); ++i) {
       const std::size_t u = static_cast<std::size_t>(i);
       const bool held = held_[u];
-      const bool bounded = model_.bounded()[u] && position_limits_ && !held;
-      const double lower = model_.lowerLimits()[i], upper = model_.upperLimits()[i];
+      const bool bounded = model_.velocityBounded(i) && position_limits_ && !held;
+      const double lower = model_.lowerLimitOfVelocity(i), upper = model_.upperLimitOfVelocity(i);
       const double margin = bounded ? std::min(margin_, 0.5 * (upper - lower)) : 0.0;
       lower_position_[i] = bounded ? lower + margin : -inf;
       upper_position_[i] = bounded ? upper - margin : inf;

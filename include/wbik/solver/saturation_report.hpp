@@ -70,8 +70,8 @@ struct SaturationReport {
 
 /// One line such as "task scale 0.734, null space cut, 2 saturated: head_1 (velocity, upper),
 /// arm_left_4 (position, lower)" into `out` (always terminated, truncated to `size`); returns the
-/// length it needed. `names` maps a coordinate to its name (e.g. Model::dofNames()); may be null
-/// (then indices are printed). No allocation.
+/// length it needed. `names` maps a coordinate to its name (e.g. Model::velocityNames()); may be
+/// null (then indices are printed). No allocation.
 template <typename Names>
 inline int describe(const SaturationReport& report, const Names* names, char* out,
                     std::size_t size) {

@@ -16,22 +16,35 @@ namespace wbik {
 class JointTask : public VectorTask {
  public:
   /// The coordinates by name (Model::dofNames()), in the order given. Unknown names throw
-  /// ModelError with suggestions; an empty list or a repeated name throws std::invalid_argument.
+  /// ModelError with suggestions; an empty list, a repeated name or a floating joint's coordinate
+  /// (its pose is a frame's: use a PoseTask) throws std::invalid_argument.
   JointTask(const Model& model, const std::vector<std::string>& coordinates);
-  /// Every coordinate of the model, in the model's order: a whole-body posture.
-  explicit JointTask(const Model& model) : JointTask(model, model.dofNames()) {}
+  /// Every coordinate of the model but those of floating joints, in the model's order: a
+  /// whole-body posture.
+  explicit JointTask(const Model& model) : JointTask(model, scalarCoordinateNames(model)) {}
 
   void update(const Model& model, const Data& data, Eigen::Ref<Eigen::MatrixXd> jacobian) override;
   /// Reads only the joint positions.
   bool framesRead(std::vector<int>&) const override { return true; }
   /// Row i has its only entry in column coordinates()[i].
   bool columnsWritten(const Model&, std::vector<int>& columns) const override {
-    columns.insert(columns.end(), dofs_.begin(), dofs_.end());
+    columns.insert(columns.end(), columns_.begin(), columns_.end());
     return true;
   }
 
-  /// The coordinate index of each row.
+  /// The position coordinate (index into q) of each row.
   const std::vector<int>& coordinates() const { return dofs_; }
+  /// The velocity coordinate (Jacobian column) of each row.
+  const std::vector<int>& columns() const { return columns_; }
+
+  /// The names of the coordinates that are not a floating joint's.
+  static std::vector<std::string> scalarCoordinateNames(const Model& model) {
+    std::vector<std::string> names;
+    for (int i = 0; i < model.nq(); ++i)
+      if (model.velocityIndexOfPosition()[static_cast<std::size_t>(i)] >= 0)
+        names.push_back(model.dofNames()[static_cast<std::size_t>(i)]);
+    return names;
+  }
 
  private:
   static std::string makeName(const std::vector<std::string>& coordinates) {
@@ -41,7 +54,7 @@ class JointTask : public VectorTask {
     return name + ")";
   }
 
-  std::vector<int> dofs_;
+  std::vector<int> dofs_, columns_;
   // The elementary joint whose position is multiplier * q + offset, read back as q.
   std::vector<int> joints_;
   std::vector<double> multipliers_, offsets_;
@@ -57,11 +70,17 @@ inline JointTask::JointTask(const Model& model, const std::vector<std::string>& 
     const int dof = model.dofIndex(c);
     if (std::find(dofs_.begin(), dofs_.end(), dof) != dofs_.end())
       throw std::invalid_argument("task '" + name() + "': coordinate '" + c + "' is listed twice");
+    const int column = model.velocityIndexOfPosition()[static_cast<std::size_t>(dof)];
+    if (column < 0)
+      throw std::invalid_argument("task '" + name() + "': '" + c +
+                                  "' is a coordinate of a floating joint; hold its pose with a "
+                                  "PoseTask on the base frame");
     dofs_.push_back(dof);
+    columns_.push_back(column);
   }
   // Data holds joint positions, not q; the master joint of a coordinate has multiplier 1 and
   // offset 0, a mimic joint is inverted only when no master exists.
-  const auto& joint_dofs = model.jointDofs();
+  const auto& joint_dofs = model.jointPositionIndices();
   for (int dof : dofs_) {
     int best = -1;
     for (int j = 0; j < model.numJoints(); ++j) {
@@ -86,7 +105,7 @@ inline void JointTask::update(const Model& /*model*/, const Data& data,
   for (int k = 0; k < dim(); ++k) {
     const std::size_t u = static_cast<std::size_t>(k);
     value_[k] = (data.joint_position[joints_[u]] - offsets_[u]) / multipliers_[u];
-    jacobian(k, dofs_[u]) = 1.0;
+    jacobian(k, columns_[u]) = 1.0;
   }
 }
 
