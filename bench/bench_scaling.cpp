@@ -1,6 +1,7 @@
 // BM_Step6D/<robot>: one closed-loop solver step of a 6-D task, the world positions of both
 // hands, with the joint-limit cost in the null space, on robots of growing size: how the cost
-// of a step grows with the number of coordinates nv and of elementary joints.
+// of a step grows with the number of coordinates nv and of elementary joints. The _floating
+// case puts TALOS on a floating root joint (a base on SE(3), integrated by the exponential map).
 
 #include <benchmark/benchmark.h>
 
@@ -18,6 +19,7 @@
 #include "wbik/solver.hpp"
 #include "wbik/task_set.hpp"
 #include "wbik/tasks/position_task.hpp"
+#include "wbik/urdf.hpp"
 
 namespace wbik_bench {
 namespace {
@@ -29,6 +31,7 @@ struct Robot {
   std::string path;
   const char* left_hand;
   const char* right_hand;
+  bool floating = false;  // on a floating root joint
 };
 
 /// The robots and the frames their 6-D task moves; the shared ones only when the corpus is there.
@@ -37,7 +40,9 @@ std::vector<Robot> robots() {
           {"pr2", sharedUrdfPath("pr2.urdf"), "l_gripper_tool_frame", "r_gripper_tool_frame"},
           {"talos_full_v2", sharedUrdfPath("talos_full_v2.urdf"), "gripper_left_base_link",
            "gripper_right_base_link"},
-          {"romeo", sharedUrdfPath("romeo.urdf"), "l_gripper", "r_gripper"}};
+          {"romeo", sharedUrdfPath("romeo.urdf"), "l_gripper", "r_gripper"},
+          {"talos_full_v2_floating", sharedUrdfPath("talos_full_v2.urdf"), "gripper_left_base_link",
+           "gripper_right_base_link", true}};
 }
 
 /// Everything one step needs, built once: the model, a solver on two position tasks whose
@@ -51,7 +56,12 @@ struct HandsStep {
   Pool<Eigen::VectorXd> pool = configurationPool(model, kSeed);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(model.nq());
 
-  explicit HandsStep(const Robot& robot) : model(wbik::loadUrdfFile(robot.path)) {
+  static wbik::UrdfOptions options(const Robot& robot) {
+    wbik::UrdfOptions o;
+    if (robot.floating) o.root_joint = wbik::RootJoint::Floating;
+    return o;
+  }
+  explicit HandsStep(const Robot& robot) : model(wbik::loadUrdfFile(robot.path, options(robot))) {
     auto& left = tasks.add<wbik::PositionTask>(model, robot.left_hand);
     auto& right = tasks.add<wbik::PositionTask>(model, robot.right_hand);
     wbik::forwardKinematics(model, data, model.zeroPoints());
@@ -70,6 +80,7 @@ void step6D(benchmark::State& state, HandsStep& step) {
     benchmark::DoNotOptimize(step.q.data());
     benchmark::ClobberMemory();
   }
+  state.counters["nq"] = step.model.nq();
   state.counters["nv"] = step.model.nv();
   state.counters["joints"] = step.model.numJoints();
   state.counters["frames"] = step.model.numFrames();

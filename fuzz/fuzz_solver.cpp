@@ -231,9 +231,10 @@ void checkedStep(wbik::Solver& solver, const wbik::Model& model, wbik::Data& dat
   if (!q.allFinite()) finding("an ok step produced a non-finite q");
   if (!solver.options().clamp_position) return;
   for (int i = 0; i < model.nv(); ++i) {
-    if (!model.bounded()[std::size_t(i)] || solver.heldOut(i)) continue;
+    if (!model.velocityBounded(i) || solver.heldOut(i)) continue;
     // A start outside the limits is clamped into them.
-    if (q[i] < model.lowerLimits()[i] || q[i] > model.upperLimits()[i])
+    const int p = model.positionIndexOfVelocity()[std::size_t(i)];
+    if (q[p] < model.lowerLimits()[p] || q[p] > model.upperLimits()[p])
       finding("an ok step left a coordinate outside its limits");
   }
 }
@@ -275,7 +276,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
   }
   wbik::Data data(*model), foreign(*other);
   Eigen::VectorXd q = model->zeroPoints();
-  for (int i = 0; i < nv; ++i)
+  for (int i = 0; i < model->nq(); ++i)
     if (!std::isfinite(q[i])) q[i] = 0.0;
   Eigen::VectorXd held = Eigen::VectorXd::Zero(nv);
 
@@ -291,7 +292,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
           break;
         case 3: {  // a hostile configuration, then a step from it
           Eigen::VectorXd q_try = q;
-          if (nv > 0) q_try[in.ConsumeIntegralInRange(0, nv - 1)] = anyDouble(in);
+          if (nv > 0) q_try[in.ConsumeIntegralInRange(0, model->nq() - 1)] = anyDouble(in);
           checkedStep(*solver, *model, in.ConsumeIntegralInRange(0, 7) == 0 ? foreign : data, q_try,
                       0.002, held);
           if (q_try.allFinite()) q = q_try;
@@ -308,7 +309,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
           break;
         case 6: {
           std::vector<std::string> names;
-          for (const std::string& d : model->dofNames())
+          for (const std::string& d : model->velocityNames())
             if (in.ConsumeIntegralInRange(0, 3) == 0) names.push_back(d);
           if (in.ConsumeIntegralInRange(0, 7) == 0) names.push_back("no_such_joint");
           solver->setHeldOut(names);

@@ -155,7 +155,8 @@ void checkRegularJacobians(const wbik::Model& model, const Variant& v, unsigned 
     const Evaluation ev = evaluate(task, model, q);
     ASSERT_EQ(task.poleWeight(), 0.0);
     EXPECT_NEAR(task.angle(), angles[0], 1e-12);
-    const Eigen::MatrixXd dphi = wbik_test::finiteDifferenceJacobian(
+    const Eigen::MatrixXd dphi = wbik_test::manifoldFiniteDifferenceJacobian(
+        model,
         [&](const Eigen::VectorXd& x) {
           return scalar(
               anglesFromScratch(model, x, frame, body, ref, e_local, Eigen::Vector3d::UnitX())[0]);
@@ -236,7 +237,7 @@ void checkPoleJacobians(const wbik::Model& model, const Variant& v, double pole,
     const Eigen::Vector3d now = angles(q);
     EXPECT_NEAR(task.inPlaneAngle(), now[1], 1e-12);
     EXPECT_NEAR(task.outOfPlaneAngle(), now[2], 1e-12);
-    const Eigen::MatrixXd D = wbik_test::finiteDifferenceJacobian(angles, q);
+    const Eigen::MatrixXd D = wbik_test::manifoldFiniteDifferenceJacobian(model, angles, q);
     const Eigen::RowVectorXd expected0 = (1.0 - w) * D.row(0) + w * D.row(1);
     worst0 = std::max(worst0, (ev.J.row(0) - expected0).cwiseAbs().maxCoeff());
     worst1 = std::max(worst1, (ev.J.row(1) - D.row(2)).cwiseAbs().maxCoeff());

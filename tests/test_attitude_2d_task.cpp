@@ -104,10 +104,12 @@ void checkJacobians(const wbik::Model& model, const std::string& frame,
     const Eigen::Vector3d a = task.currentAxis();
     const Eigen::Vector3d x = task.auxiliaryRotation().row(0), y = task.auxiliaryRotation().row(1);
     EXPECT_LT((y - a.cross(target).normalized()).norm(), 1e-12);
-    const Eigen::MatrixXd da = wbik_test::finiteDifferenceJacobian(
+    const Eigen::MatrixXd da = wbik_test::manifoldFiniteDifferenceJacobian(
+        model,
         [&](const Eigen::VectorXd& p) -> Eigen::VectorXd { return worldAxis(model, p, f, body); },
         q);
-    const Eigen::MatrixXd dphi = wbik_test::finiteDifferenceJacobian(
+    const Eigen::MatrixXd dphi = wbik_test::manifoldFiniteDifferenceJacobian(
+        model,
         [&](const Eigen::VectorXd& p) {
           return Eigen::VectorXd::Constant(1, angleBetween(worldAxis(model, p, f, body), target));
         },

@@ -132,7 +132,8 @@ void expectNoAllocation(const wbik::Model& model, unsigned seed) {
   Eigen::Matrix3Xd Jp(3, nv), Jr(3, nv);
   Eigen::Matrix<double, 6, Eigen::Dynamic> J6(6, nv);
   Eigen::MatrixXd stacked(9, nv);
-  Eigen::VectorXd padded = Eigen::VectorXd::Zero(nv + 4);  // q as a segment of a longer vector
+  const int nq = model.nq();
+  Eigen::VectorXd padded = Eigen::VectorXd::Zero(nq + 4);  // q as a segment of a longer vector
   const Eigen::Vector3d offset(0.05, -0.02, 0.1);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   ASSERT_EQ(wbik_test::missedControlAllocations(), 0)
@@ -150,8 +151,8 @@ void expectNoAllocation(const wbik::Model& model, unsigned seed) {
       wbik::expressInFrame(data.frame_pose[static_cast<std::size_t>(f)].linear(), Jp);
       sum += wbik::framePoint(data, f, offset) + Jp.col(0) + Jr.col(0) + J6.col(0).head<3>();
     }
-    padded.segment(2, nv) = q;
-    wbik::forwardKinematics(model, data, padded.segment(2, nv));
+    padded.segment(2, nq) = q;
+    wbik::forwardKinematics(model, data, padded.segment(2, nq));
   }
   const long operator_new_calls = scope.operatorNewCalls();
   const long eigen_allocations = scope.eigenAllocations();

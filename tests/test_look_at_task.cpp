@@ -68,7 +68,8 @@ double maxJacobianError(const wbik::Model& model, LookAtTask& task, unsigned see
     const Eigen::Matrix3d aux = task.auxiliaryRotation();
     const Eigen::Vector3d a = task.currentAxis(), d = task.lineOfSight();
     auto fd = [&](auto value) {
-      return wbik_test::finiteDifferenceJacobian(
+      return wbik_test::manifoldFiniteDifferenceJacobian(
+          model,
           [&](const Eigen::VectorXd& x) -> Eigen::VectorXd {
             wbik_test::evaluate(model, data, task, x);
             return value();

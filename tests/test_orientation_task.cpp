@@ -63,7 +63,8 @@ double maxJacobianError(const wbik::Model& model, OrientationTask& task) {
     const Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
     const Eigen::MatrixXd J = wbik_test::evaluate(model, data, task, q);
     const Eigen::Matrix3d R0 = task.value();
-    const Eigen::MatrixXd fd = wbik_test::finiteDifferenceJacobian(
+    const Eigen::MatrixXd fd = wbik_test::manifoldFiniteDifferenceJacobian(
+        model,
         [&](const Eigen::VectorXd& x) -> Eigen::VectorXd {
           wbik_test::evaluate(model, data, task, x);
           return rotationVector(task.value() * R0.transpose());
@@ -135,7 +136,8 @@ TEST(OrientationTask, ErrorDecreasesAlongTheJacobian) {
   const Eigen::MatrixXd J = wbik_test::evaluate(model, data, task, q);
   task.setReference(task.value());
   task.resetCommand();
-  const Eigen::MatrixXd de = wbik_test::finiteDifferenceJacobian(
+  const Eigen::MatrixXd de = wbik_test::manifoldFiniteDifferenceJacobian(
+      model,
       [&](const Eigen::VectorXd& x) -> Eigen::VectorXd {
         wbik_test::evaluate(model, data, task, x);
         Eigen::VectorXd e(3);

@@ -72,7 +72,8 @@ double maxJacobianError(const wbik::Model& model, PoseTask& task, unsigned seed)
     const Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
     const Eigen::MatrixXd J = wbik_test::evaluate(model, data, task, q);
     const Eigen::Matrix3d R0 = task.rotation();
-    const Eigen::MatrixXd fd = wbik_test::finiteDifferenceJacobian(
+    const Eigen::MatrixXd fd = wbik_test::manifoldFiniteDifferenceJacobian(
+        model,
         [&](const Eigen::VectorXd& x) -> Eigen::VectorXd {
           wbik_test::evaluate(model, data, task, x);
           Eigen::VectorXd v(task.dim());
@@ -185,7 +186,8 @@ TEST(PoseTask, ErrorDecreasesAlongTheJacobian) {
     task.setReference(task.value());
     task.setRotationReference(task.rotation());
     task.resetCommand();
-    const Eigen::MatrixXd de = wbik_test::finiteDifferenceJacobian(
+    const Eigen::MatrixXd de = wbik_test::manifoldFiniteDifferenceJacobian(
+        model,
         [&](const Eigen::VectorXd& x) -> Eigen::VectorXd {
           wbik_test::evaluate(model, data, task, x);
           Eigen::VectorXd e(task.dim());

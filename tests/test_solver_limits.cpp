@@ -55,19 +55,20 @@ void expectWithinLimits(const wbik::Model& model, const wbik::Solver& solver,
     if (solver.heldOut(i)) continue;
     const std::size_t u = static_cast<std::size_t>(i);
     ASSERT_TRUE(std::isfinite(qdot[i])) << what;
-    if (model.bounded()[u]) {
-      const double next = q_before[i] + dt * qdot[i];
-      ASSERT_GE(next, model.lowerLimits()[i] + options.position_margin - kTolerance)
-          << what << ", " << model.dofNames()[u];
-      ASSERT_LE(next, model.upperLimits()[i] - options.position_margin + kTolerance)
-          << what << ", " << model.dofNames()[u];
+    if (model.velocityBounded(i)) {
+      const int p = model.positionIndexOfVelocity()[u];
+      const double next = q_before[p] + dt * qdot[i];
+      ASSERT_GE(next, model.lowerLimitOfVelocity(i) + options.position_margin - kTolerance)
+          << what << ", " << model.velocityNames()[u];
+      ASSERT_LE(next, model.upperLimitOfVelocity(i) - options.position_margin + kTolerance)
+          << what << ", " << model.velocityNames()[u];
     }
     ASSERT_LE(std::abs(qdot[i]), model.velocityLimits()[i] + kTolerance)
-        << what << ", " << model.dofNames()[u];
+        << what << ", " << model.velocityNames()[u];
     if (options.acceleration_limits.size()) {
       ASSERT_LE(std::abs(qdot[i] - qdot_before[i]),
                 options.acceleration_limits[i] * dt + kTolerance)
-          << what << ", " << model.dofNames()[u];
+          << what << ", " << model.velocityNames()[u];
     }
   }
 }
@@ -104,12 +105,12 @@ TEST(SolverLimits, NoLimitIsExceededOnTheRobotsOfTheSharedCorpus) {
       wbik::Data data(model);
       Eigen::VectorXd q = wbik::randomConfiguration(model, rng, 0.0);
       // Inside the margin (a start inside it is driven out at the velocity limit, tested below).
-      for (int i = 0; i < model.nv(); ++i)
+      for (int i = 0; i < model.nq(); ++i)
         if (model.bounded()[static_cast<std::size_t>(i)])
           q[i] = std::min(std::max(q[i], model.lowerLimits()[i] + options.position_margin),
                           model.upperLimits()[i] - options.position_margin);
       // Some coordinates start exactly on a limit (of the margin, when there is one).
-      for (int i = 0; i < model.nv(); i += 3)
+      for (int i = 0; i < model.nq(); i += 3)
         if (model.bounded()[static_cast<std::size_t>(i)])
           q[i] = i % 2 ? model.upperLimits()[i] - options.position_margin
                        : model.lowerLimits()[i] + options.position_margin;
@@ -127,7 +128,7 @@ TEST(SolverLimits, NoLimitIsExceededOnTheRobotsOfTheSharedCorpus) {
         ASSERT_TRUE(status.ok()) << name;
         expectWithinLimits(model, solver, q_before, qdot_before, dt, options,
                            name + " trial " + std::to_string(trial) + " step " + std::to_string(k));
-        for (int i = 0; i < model.nv(); ++i)
+        for (int i = 0; i < model.nq(); ++i)
           if (model.bounded()[static_cast<std::size_t>(i)]) {
             ASSERT_GE(q[i], model.lowerLimits()[i]);
             ASSERT_LE(q[i], model.upperLimits()[i]);
