@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "support/test_support.hpp"
+#include "wbik/configuration_space.hpp"
 #include "wbik/kinematics.hpp"
 #include "wbik/urdf.hpp"
 
@@ -73,7 +74,7 @@ JointMap mapJoints(const wbik::Model& model, const KDL::Tree& tree) {
 }
 
 // Compares every link's world pose and frame Jacobian at `configurations` random configurations;
-// the coordinates KDL cannot represent (floating and planar joints) stay at zero.
+// the coordinates KDL cannot represent (floating and planar joints) stay at zero (identity).
 void compareWithKdl(const std::string& path, int configurations, unsigned seed) {
   SCOPED_TRACE(path);
   const wbik::Model model = wbik::loadUrdfFile(path);
@@ -103,9 +104,22 @@ void compareWithKdl(const std::string& path, int configurations, unsigned seed) 
   double pose_error = 0.0, jacobian_error = 0.0;
   for (int trial = 0; trial < configurations; ++trial) {
     Eigen::VectorXd q = wbik_test::randomConfiguration(model, rng);
-    for (int i = 0; i < model.nv(); ++i)
-      if (!map.represented[static_cast<std::size_t>(i)]) q[i] = 0.0;
-    q_kdl.data = map.M * q + map.offset;
+    // KDL's joints are wbik's scalar coordinates, seen from the velocity side (M has nv columns);
+    // the coordinates KDL does not know sit at zero, a floating base at the identity.
+    Eigen::VectorXd scalar = Eigen::VectorXd::Zero(model.nv());
+    for (int i = 0; i < model.nv(); ++i) {
+      const int p = model.positionIndexOfVelocity()[static_cast<std::size_t>(i)];
+      if (!map.represented[static_cast<std::size_t>(i)]) {
+        if (p >= 0) q[p] = 0.0;
+        continue;
+      }
+      scalar[i] = q[p];
+    }
+    for (int f : model.floatingJoints()) {
+      const int qi = model.jointPositionIndices()[static_cast<std::size_t>(f)];
+      q.segment<7>(qi) = wbik::neutralConfiguration(model).segment<7>(qi);
+    }
+    q_kdl.data = map.M * scalar + map.offset;
     wbik::forwardKinematics(model, data, q);
 
     for (int f = 0; f < model.numFrames(); ++f) {

@@ -128,7 +128,8 @@ inline void applyJointMotion(const Model& model, Data& data, int j, const Eigen:
 /// and unit quaternion x, y, z, w) onto its placement, the others copy it; the axis of joint k is
 /// the base frame's axis k mod 3, so that the six Jacobian columns are the base-frame twist's.
 /// The quaternion is normalised here, so that a q whose quaternion drifted still gives a rotation.
-inline void updateFloatingJoint(const Model& model, Data& data,
+/// Out of line, so that it does not weigh on the loop of a model without a floating joint.
+WBIK_NOINLINE inline void updateFloatingJoint(const Model& model, Data& data,
                                 const Eigen::Ref<const Eigen::VectorXd>& q, int j, int axis) {
   const std::size_t u = static_cast<std::size_t>(j);
   Eigen::Matrix4d& T = data.joint_pose[u].matrix();
