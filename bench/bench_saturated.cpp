@@ -81,12 +81,12 @@ struct SaturatedStep {
     status = configure(spec, plain, chosen);
     if (!status.ok() || status.saturation.count != k || status.saturation.task_scale != 1.0) {
       char line[512];
-      wbik::describe(status.saturation, &model->dofNames(), line, sizeof line);
+      wbik::describe(status.saturation, &model->velocityNames(), line, sizeof line);
       fail("BM_SaturatedStep/" + std::to_string(k) + ": expected " + std::to_string(k) +
            " saturated coordinates at task scale 1, got: " + line);
     }
     char line[512];
-    wbik::describe(status.saturation, &model->dofNames(), line, sizeof line);
+    wbik::describe(status.saturation, &model->velocityNames(), line, sizeof line);
     std::fprintf(stderr, "wbik_bench: BM_SaturatedStep/%d: %s\n", k, line);
   }
 

@@ -430,7 +430,7 @@ TEST(SolverLimits, AStartOutsideTheLimitsIsDrivenBackWithoutAJump) {
           status.saturation.coordinates[static_cast<std::size_t>(k)];
       named |= c.dof == elbow && (!pinned || c.limit == wbik::LimitKind::Position);
     }
-    ASSERT_TRUE(named) << wbik::toString(status.saturation, model.dofNames());
+    ASSERT_TRUE(named) << wbik::toString(status.saturation, model.velocityNames());
     ++steps;
   }
   EXPECT_NEAR(steps, std::ceil(0.05 / (v * dt)), 1.0);

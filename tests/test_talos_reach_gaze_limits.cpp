@@ -74,7 +74,7 @@ GazeRun run(const wbik::Model& model, double sweep_rate) {
   };
 
   GazeRun result;
-  const int head = model.dofIndex("head_2_joint");
+  const int head = model.velocityIndex("head_2_joint");
   const int steps =
       static_cast<int>(std::lround((settings.reach_time + settings.hold_time) / settings.dt));
   char line[512];
@@ -102,9 +102,9 @@ GazeRun run(const wbik::Model& model, double sweep_rate) {
     bool head_held = false;
     for (int i = 0; i < s.listed(); ++i) {
       const wbik::SaturatedCoordinate& c = s.coordinates[static_cast<std::size_t>(i)];
-      head_held |= model.dofNames()[static_cast<std::size_t>(c.dof)].rfind("head_", 0) == 0;
+      head_held |= model.velocityNames()[static_cast<std::size_t>(c.dof)].rfind("head_", 0) == 0;
       if (c.dof == head && c.limit == wbik::LimitKind::Velocity) {
-        wbik::describe(s, &model.dofNames(), line, sizeof line);
+        wbik::describe(s, &model.velocityNames(), line, sizeof line);
         result.head_named |= std::string(line).find("head_2_joint (velocity") != std::string::npos;
       }
     }
@@ -138,7 +138,7 @@ TEST(TalosReachGazeLimits, HandsTrackWhileTheGazeLagsAtTheHeadsSpeedLimit) {
   const std::string path = wbik_test::sharedUrdfDir() + "/talos_full_v2.urdf";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent";
   const wbik::Model model = talos();
-  ASSERT_EQ(model.velocityLimits()[model.dofIndex("head_2_joint")], 1.0);
+  ASSERT_EQ(model.velocityLimits()[model.velocityIndex("head_2_joint")], 1.0);
   // The target sweeps to 88 degrees at 1.5 rad/s, more than the head pans: the head is held at
   // its speed limit (and later at its position limit) and the torso turns the camera the rest of
   // the way, the arms keeping the hands where they should be.

@@ -36,9 +36,9 @@ def test_a_step_at_the_speed_limits_reports_its_scale_and_coordinates(arm):
         if c.limit == wbik.LimitKind.VELOCITY:
             assert abs(abs(velocity[c.dof]) - arm.velocity_limits[c.dof]) < 1e-9
     assert np.all(np.abs(velocity) <= arm.velocity_limits + 1e-12)
-    line = report.describe(arm.dof_names)
+    line = report.describe(arm.velocity_names)
     assert line.startswith("task scale %.3f from task 0 on" % report.task_scale)
-    assert arm.dof_names[report.coordinates[0].dof] in line
+    assert arm.velocity_names[report.coordinates[0].dof] in line
 
 
 def test_a_step_inside_the_limits_reports_nothing(arm):
@@ -51,7 +51,7 @@ def test_a_step_inside_the_limits_reports_nothing(arm):
     status = wbik.Solver(arm, tasks).step(data, q, 0.01)
     assert status.ok() and not status.saturation.active()
     assert status.saturation.task_scale == 1.0 and status.saturation.first_scaled_task == -1
-    assert status.saturation.describe(arm.dof_names) == "task scale 1.000, no limit active"
+    assert status.saturation.describe(arm.velocity_names) == "task scale 1.000, no limit active"
 
 
 def test_the_limit_options_are_read_and_written(arm):
