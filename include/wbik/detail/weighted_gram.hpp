@@ -124,17 +124,5 @@ inline void weightedGram(int m, const double* J, Eigen::Index stride, const int*
   weightedGramAnySize(m, J, stride, columns, w, n, g, A);
 }
 
-/// A += x (w x)^T on the lower triangle of the m x m block of A (layout as weightedGramAnySize),
-/// each entry as one more term of the sums of weightedGram: x_r (w x_s). A column joins the sum
-/// with its weight w, or leaves it with -w (the same term with its sign flipped).
-inline void addWeightedOuterProduct(int m, const double* x, double w, double* A) {
-  for (int r = 0; r < m; ++r) {
-    const double xr = x[r];
-    double* row = A + r * m;
-    for (int s = 0; s <= r; ++s)
-      row[s] += xr * (w * x[s]);
-  }
-}
-
 }  // namespace detail
 }  // namespace wbik

@@ -87,7 +87,6 @@ class SaturatedSolve {
   SaturatedSolve(int max_rows, int nv) : max_rows_(std::max(max_rows, 1)) {
     const int m = max_rows_;
     gram_.setZero((m + 1) * (m + 1));
-    system_.setZero(m * m);
     factor_.setZero(m * m);
     inverse_diagonal_.setZero(m);
     column_.setZero(m);
@@ -121,7 +120,6 @@ class SaturatedSolve {
   SaturatedSolveResult solve(const SaturatedSolveProblem& p, double* qdot) {
     SaturatedSolveResult result;
     order_.clear();
-    gram_current_ = false;
     const int n = p.num_columns;
     // Level 1 runs in delta = qdot - q0, whose box contains zero.
     for (int k = 0; k < n; ++k) {
@@ -138,7 +136,6 @@ class SaturatedSolve {
       if (pinned_[u]) fix(c, BoundState::AtUpper, 0.0);
     }
     const int m = std::min(p.rows, max_rows_);
-    formFreeGram(p, m);
     num_tasks_ = p.task_row_ends && p.num_tasks > 0 ? std::min(p.num_tasks, max_rows_) : 1;
     for (int task = 0, begin = 0; task < num_tasks_; ++task) {
       const int end = num_tasks_ == 1 ? m : std::min(p.task_row_ends[task], m);
@@ -176,14 +173,12 @@ class SaturatedSolve {
 
  private:
   void fix(int c, BoundState side, double value) {
-    if (gram_current_) updateFreeGram(c, -weight_of_[c]);
     state_[static_cast<std::size_t>(c)] = side;
     bound_[c] = value;
     qdot_[c] = value;
     order_.push_back(c);
   }
   void release(int c) {
-    if (gram_current_) updateFreeGram(c, weight_of_[c]);
     state_[static_cast<std::size_t>(c)] = BoundState::Free;
     order_.erase(std::find(order_.begin(), order_.end(), c));
   }
@@ -199,10 +194,8 @@ class SaturatedSolve {
     return sum;
   }
 
-  // J_F W_F^-1 J_F^T over all `m` rows of the problem into gram_, for the columns free now;
-  // from here on fix() and release() keep it current by one outer product each, so that a
-  // change of the sets costs O(m^2) instead of O(n m^2).
-  void formFreeGram(const SaturatedSolveProblem& p, int m) {
+  // (J_F W_F^-1 J_F^T + R) over the free columns into factor_; false when it is singular.
+  bool factorFree(const SaturatedSolveProblem& p, int m) {
     free_columns_.clear();
     for (int k = 0; k < p.num_columns; ++k) {
       const int c = p.columns[k];
@@ -210,26 +203,9 @@ class SaturatedSolve {
       free_weights_[static_cast<Eigen::Index>(free_columns_.size())] = weight_of_[c];
       free_columns_.push_back(c);
     }
+    double* A = gram_.data();
     detail::weightedGram(m, p.jacobian, p.stride, free_columns_.data(), free_weights_.data(),
-                         static_cast<int>(free_columns_.size()), zero_.data(), gram_.data());
-    gram_rows_ = m;
-    gram_jacobian_ = p.jacobian;
-    gram_stride_ = p.stride;
-    gram_current_ = true;
-  }
-  // Column c joins (weight w_c) or leaves (-w_c) the free columns.
-  void updateFreeGram(int c, double weight) {
-    detail::addWeightedOuterProduct(gram_rows_, gram_jacobian_ + c * gram_stride_, weight,
-                                    gram_.data());
-  }
-
-  // (J_F W_F^-1 J_F^T + R) over the free columns and the first m rows into factor_; false when
-  // it is singular.
-  bool factorFree(const SaturatedSolveProblem& p, int m) {
-    double* A = system_.data();
-    for (int r = 0; r < m; ++r)
-      for (int s = 0; s <= r; ++s)
-        A[r * m + s] = gram_[r * gram_rows_ + s];
+                         static_cast<int>(free_columns_.size()), zero_.data(), A);
     for (int r = 0; r < m; ++r)
       A[r * m + r] += p.regularization[r];
     for (int r = damped_from_; r < m; ++r)
@@ -323,7 +299,6 @@ class SaturatedSolve {
         order_.push_back(c);
         bound_[c] = 0.0;
       } else {
-        if (!isFree(c)) updateFreeGram(c, weight_of_[c]);
         state_[static_cast<std::size_t>(c)] = BoundState::Free;
       }
       origin_[c] = current;
@@ -478,12 +453,7 @@ class SaturatedSolve {
   int num_tasks_ = 1;
   double damping_ = 0.0;  // on rows [damped_from_, m) of the current task after a loss of rank
   int damped_from_ = 0;
-  // gram_ holds J_F W_F^-1 J_F^T of the free columns over gram_rows_ rows while gram_current_.
-  int gram_rows_ = 0;
-  const double* gram_jacobian_ = nullptr;
-  Eigen::Index gram_stride_ = 0;
-  bool gram_current_ = false;
-  Eigen::VectorXd gram_, system_, factor_, inverse_diagonal_, column_, y_task_, y_rest_, offset_;
+  Eigen::VectorXd gram_, factor_, inverse_diagonal_, column_, y_task_, y_rest_, offset_;
   Eigen::VectorXd shifted_task_, work_;
   std::vector<BoundState> state_;
   std::vector<bool> pinned_, decoupled_;
