@@ -90,6 +90,8 @@ void pouringStepWbik(benchmark::State& state, WbikPouring& pouring_step) {
 /// configuration the last one left, with the run's inclination reference, cycling through the
 /// pour and the return (the run ends where it started, upright). No joint limit is reached
 /// there, which the start-up pass checks: the step is eq. 2 plus the check of the q-dot box.
+/// BM_PouringStep/within_limits_data_updated: the same with SolverOptions::update_data_after_step,
+/// the step plus the forward pass at the returned q.
 struct WithinLimitsPouring {
   wbik::Model model = pouring::makeModel(modelPath("asimo21.urdf"));
   pouring::Settings settings;
@@ -101,7 +103,10 @@ struct WithinLimitsPouring {
   Eigen::VectorXd q;
   std::size_t index = 0;
 
-  WithinLimitsPouring() {
+  explicit WithinLimitsPouring(bool update_data_after_step = false) {
+    wbik::SolverOptions options = scenario.solver().options();
+    options.update_data_after_step = update_data_after_step;
+    scenario.solver().setOptions(options);
     // The references of the run, from a run of its own; this scenario steps to the end of the
     // settling, so that its intervals carry the run's state from there on.
     pouring::Scenario run(model, pouring::paperCases()[3], settings);
@@ -589,6 +594,9 @@ void registerPouringBenchmarks() {
   static WithinLimitsPouring within_limits;
   benchmark::RegisterBenchmark("BM_PouringStep/within_limits", pouringStepWithinLimits,
                                std::ref(within_limits));
+  static WithinLimitsPouring within_limits_data_updated(true);
+  benchmark::RegisterBenchmark("BM_PouringStep/within_limits_data_updated", pouringStepWithinLimits,
+                               std::ref(within_limits_data_updated));
   benchmark::RegisterBenchmark("BM_PouringRun/four_cases", pouringFourCases,
                                std::cref(wbik_pouring.model))
       ->Unit(benchmark::kMillisecond);

@@ -56,6 +56,13 @@ struct SolverOptions {
   /// Optional |qdot - qdot_prev| <= a_max dt per coordinate (nv entries > 0, inf = none for
   /// one); empty (the default) for none. qdot_prev is the last step's velocity.
   Eigen::VectorXd acceleration_limits;
+  /// After an accepted step, run the forward kinematics of kinematicSubset() again at the
+  /// returned q, so that those poses in `data` are the new configuration's, not the one the
+  /// step started from. Off by default: it is one more forward pass per step (a quarter more
+  /// instructions in the pouring step, docs/performance.md), which a loop that calls
+  /// forwardKinematics() itself or only reads q need not pay. It changes neither q nor anything
+  /// the next step computes.
+  bool update_data_after_step = false;
 };
 
 enum class StepCode {
@@ -244,7 +251,9 @@ class Solver {
   /// the previous velocity of the acceleration limits are as before the call (`data`, the
   /// tasks' cached values and the buffers below describe the rejected attempt, at the unchanged
   /// q). Of the poses in `data`, only those the tasks and the cost read are updated
-  /// (kinematicSubset()); call forwardKinematics() for the others.
+  /// (kinematicSubset()); call forwardKinematics() for the others. They describe the q the step
+  /// started from, or with SolverOptions::update_data_after_step the q it returns; the tasks'
+  /// cached values (e.g. CenterOfMassTask::centerOfMass()) always describe the start.
   SolverStatus step(Data& data, Eigen::Ref<Eigen::VectorXd> q, double dt) {
     return step(data, q, dt, Eigen::VectorXd::Map(held_velocity_.data(), 0));
   }
@@ -367,6 +376,7 @@ class Solver {
         }
       }
     }
+    if (options_.update_data_after_step) forwardKinematics(model_, data, q, kinematics_);
     return status;
   }
 

@@ -30,7 +30,9 @@ std::string optionsRepr(const SolverOptions& o) {
          ", unbounded_revolute_range=" + doubleRepr(o.unbounded_revolute_range) +
          ", unbounded_prismatic_range=" + doubleRepr(o.unbounded_prismatic_range) +
          ", clamp_velocity=" + boolRepr(o.clamp_velocity) +
-         ", clamp_position=" + boolRepr(o.clamp_position) + ")";
+         ", clamp_position=" + boolRepr(o.clamp_position) +
+         ", position_margin=" + doubleRepr(o.position_margin) +
+         ", update_data_after_step=" + boolRepr(o.update_data_after_step) + ")";
 }
 
 std::string statusRepr(const SolverStatus& s) {
@@ -163,6 +165,8 @@ void bindSolver(py::module_& m) {
       .def_readwrite("position_margin", &SolverOptions::position_margin)
       .def_readwrite("acceleration_limits", &SolverOptions::acceleration_limits,
                      "nv entries > 0 (inf: none for one), or empty for none")
+      .def_readwrite("update_data_after_step", &SolverOptions::update_data_after_step,
+                     "forward kinematics again at the returned q (off: data keeps the start's)")
       .def("__repr__", &optionsRepr);
 
   // ---- what the joint limits did in a step (docs/limits.md) ----

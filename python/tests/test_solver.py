@@ -42,6 +42,26 @@ def test_reaches_a_reachable_target_in_place(arm):
     assert solver.model.nq == arm.nq
 
 
+def test_data_after_step_is_the_returned_q_only_with_the_option(arm):
+    q_start = np.array([0.3, 0.5, -0.8, 0.02])
+    slider = arm.frame_index("slider")
+    runs = {}
+    for update in (False, True):
+        tasks, task, cost, solver = reaching_set_up(arm, [0.2, 0.1, 0.6])
+        options = solver.options
+        options.update_data_after_step = update
+        solver.options = options
+        assert f"update_data_after_step={update}" in repr(solver.options)
+        data, fresh, q = wbik.Data(arm), wbik.Data(arm), q_start.copy()
+        for _ in range(5):
+            assert solver.step(data, q, 0.01).ok()
+            wbik.forward_kinematics(arm, fresh, q)
+            gap = np.abs(data.frame_pose[slider] - fresh.frame_pose[slider]).max()
+            assert (gap == 0.0) if update else (gap > 1e-6)
+        runs[update] = q
+    np.testing.assert_array_equal(runs[False], runs[True])  # the motion is the same
+
+
 def test_q_must_be_a_writable_contiguous_float64_array(arm):
     tasks, task, cost, solver = reaching_set_up(arm, [0.1, 0.1, 0.5])
     data = wbik.Data(arm)
