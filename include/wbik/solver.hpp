@@ -36,7 +36,7 @@ namespace wbik {
 
 struct SolverOptions {
   /// Fraction of the task error removed per step (1 = all of it to first order): the task-space
-  /// velocity is gain * error / dt.
+  /// velocity is gain * error / dt. A task's own gain (Task::setGain) replaces it for that task.
   double gain = 1.0;
   /// Step width alpha of the null-space gradient descent (eq. 2), in 1/s.
   double null_space_step = 1.0;
@@ -324,6 +324,7 @@ class Solver {
     if (!detail::allFinite(task_error_.data(), m))
       return reject(status, StepCode::NumericalFailure);
     task_velocity_.head(m) = (options_.gain / dt) * task_error_.head(m);
+    tasks_.applyOwnGains(task_error_.head(m), dt, task_velocity_.head(m));
     // Held-out motion disturbs the tasks; the IK compensates it (Section II.B).
     if (moving_held) {
       for (int c : held_columns_) {
@@ -641,6 +642,7 @@ class Solver {
   void saturate(int m, double dt, const double* q, SolverStatus& status) {
     // The task velocity of step() again (task_velocity_ now holds A^-1 of it).
     task_velocity_.head(m) = (options_.gain / dt) * task_error_.head(m);
+    tasks_.applyOwnGains(task_error_.head(m), dt, task_velocity_.head(m));
     for (int c : held_columns_)
       if (held_velocity_[c] != 0.0)
         task_velocity_.head(m) -= held_velocity_[c] * jacobian_.col(c).head(m);

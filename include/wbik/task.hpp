@@ -36,6 +36,21 @@ class Task {
   bool active() const { return active_; }
   void setActive(bool active) { active_ = active; }
 
+  /// The fraction of this task's error removed per step, as SolverOptions::gain is for every
+  /// task without one of its own: the task's rows ask for gain * error / dt. In (0, 1]; throws
+  /// std::invalid_argument, naming the task, otherwise (the old gain stays). Returns the task.
+  Task& setGain(double gain) {
+    if (!(gain > 0.0 && gain <= 1.0))
+      throw std::invalid_argument("task '" + name_ + "': gain must be in (0, 1], not " +
+                                  std::to_string(gain));
+    gain_ = gain;
+    return *this;
+  }
+  /// Back to the solver's gain.
+  void clearGain() { gain_ = 0.0; }
+  /// The task's own gain, 0 when it has none (the solver's applies).
+  double gain() const { return gain_; }
+
   /// After forwardKinematics: caches the task's current value and writes its Jacobian
   /// (dim x nv), in the task's velocity coordinates, into `jacobian`. No allocation.
   virtual void update(const Model& model, const Data& data,
@@ -107,6 +122,7 @@ class Task {
   std::string name_;
   int dim_;
   bool active_ = true;
+  double gain_ = 0.0;
   std::uint64_t model_id_ = 0;
 };
 

@@ -180,6 +180,16 @@ class TaskSet {
     for (const Entry& e : entries_)
       if (e.task->active()) e.task->error(error.segment(e.row, e.task->dim()));
   }
+  /// The rows of the active tasks with a gain of their own: velocity = gain / dt * error (the
+  /// others keep the solver's gain).
+  void applyOwnGains(const Eigen::Ref<const Eigen::VectorXd>& error, double dt,
+                     Eigen::Ref<Eigen::VectorXd> velocity) const {
+    for (const Entry& e : entries_) {
+      const double gain = e.task->gain();
+      if (gain > 0.0 && e.task->active())
+        velocity.segment(e.row, e.task->dim()) = (gain / dt) * error.segment(e.row, e.task->dim());
+    }
+  }
   void rowSoftness(Eigen::Ref<Eigen::VectorXd> softness) const {
     for (const Entry& e : entries_)
       if (e.task->active()) e.task->rowSoftness(softness.segment(e.row, e.task->dim()));

@@ -170,6 +170,10 @@ void bindTasks(py::module_& m) {
       .def_property_readonly("dim", &Task::dim)
       .def_property("active", &Task::active, &Task::setActive)
       .def("set_active", &Task::setActive, py::arg("active"))
+      .def("set_gain", &Task::setGain, py::arg("gain"), py::return_value_policy::reference,
+           "the fraction of this task's error removed per step, in (0, 1] (else ValueError)")
+      .def("clear_gain", &Task::clearGain, "back to the solver's gain")
+      .def_property_readonly("gain", &Task::gain, "the task's own gain, 0 for the solver's")
       .def(
           "update",
           [](Task& task, const Model& model, const Data& data) {

@@ -62,6 +62,29 @@ def test_data_after_step_is_the_returned_q_only_with_the_option(arm):
     np.testing.assert_array_equal(runs[False], runs[True])  # the motion is the same
 
 
+def test_a_task_gain_removes_its_fraction_of_the_error(arm):
+    q = np.array([0.3, 0.5, -0.8, 0.02])
+    data = wbik.Data(arm)
+    slider = arm.frame_index("slider")
+    wbik.forward_kinematics(arm, data, q)
+    target = data.frame_pose[slider][:3, 3] + [1e-4, -1e-4, 5e-5]
+    tasks = wbik.TaskSet()
+    task = tasks.add_position_task(arm, "slider")
+    task.set_reference(target)
+    assert task.gain == 0.0 and task.set_gain(0.25) is task and task.gain == 0.25
+    with pytest.raises(ValueError, match=r"task 'position\(slider\)': gain must be in \(0, 1\]"):
+        task.set_gain(1.5)
+    assert task.gain == 0.25
+    solver = wbik.Solver(arm, tasks)
+    before = np.linalg.norm(target - data.frame_pose[slider][:3, 3])
+    assert solver.step(data, q, 0.01).ok()
+    wbik.forward_kinematics(arm, data, q)
+    after = np.linalg.norm(target - data.frame_pose[slider][:3, 3])
+    assert after / before == pytest.approx(0.75, abs=1e-3)
+    task.clear_gain()
+    assert task.gain == 0.0
+
+
 def test_q_must_be_a_writable_contiguous_float64_array(arm):
     tasks, task, cost, solver = reaching_set_up(arm, [0.1, 0.1, 0.5])
     data = wbik.Data(arm)
