@@ -114,7 +114,8 @@ class JointVelocityBounds {
       lower_[i] = std::max(lo, lowerPositionBound(i, q[i], dt, inverse_dt));
       upper_[i] = std::min(hi, upperPositionBound(i, q[i], dt, inverse_dt));
       if (!(lower_[i] <= upper_[i])) shrinkToNearest(i, lo, hi, q[i], dt);
-      if (qdot) inside &= (qdot[i] >= lower_[i]) & (qdot[i] <= upper_[i]);
+      if (qdot)
+        inside &= static_cast<int>(qdot[i] >= lower_[i]) & static_cast<int>(qdot[i] <= upper_[i]);
     }
     return inside;
   }
@@ -126,7 +127,7 @@ class JointVelocityBounds {
   bool contains(const double* qdot) const {
     bool inside = true;
     for (Eigen::Index i = 0; i < lower_.size(); ++i)
-      inside &= (qdot[i] >= lower_[i]) & (qdot[i] <= upper_[i]);
+      inside &= static_cast<int>(qdot[i] >= lower_[i]) & static_cast<int>(qdot[i] <= upper_[i]);
     return inside;
   }
 
