@@ -1196,4 +1196,19 @@ TEST(ForwardKinematics, SinesAndCosinesAreThoseOfTheRevoluteJointsOnly) {
   }
 }
 
+TEST(Kinematics, AModelWithoutCoordinatesHasEmptyJacobians) {
+  // Blocks of a 6 x 0 Jacobian would offset a null pointer (found by fuzz_urdf under UBSan).
+  wbik::ModelBuilder builder;
+  builder.addLink({"base"});
+  builder.addFrame("tool", "base", Eigen::Isometry3d(Eigen::Translation3d(0.1, 0.0, 0.0)));
+  const wbik::Model model = builder.build();
+  ASSERT_EQ(model.nv(), 0);
+  wbik::Data data(model);
+  ASSERT_TRUE(wbik::forwardKinematics(model, data, Eigen::VectorXd(0)));
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, 0);
+  for (int f = -1; f < model.numFrames(); ++f)
+    EXPECT_TRUE(wbik::frameJacobian(model, data, f, J)) << "frame " << f;
+  EXPECT_FALSE(wbik::frameJacobian(model, data, model.numFrames(), J));
+}
+
 }  // namespace

@@ -130,7 +130,8 @@ inline void applyJointMotion(const Model& model, Data& data, int j, const Eigen:
 /// The quaternion is normalised here, so that a q whose quaternion drifted still gives a rotation.
 /// Out of line, so that it does not weigh on the loop of a model without a floating joint.
 WBIK_NOINLINE inline void updateFloatingJoint(const Model& model, Data& data,
-                                const Eigen::Ref<const Eigen::VectorXd>& q, int j, int axis) {
+                                              const Eigen::Ref<const Eigen::VectorXd>& q, int j,
+                                              int axis) {
   const std::size_t u = static_cast<std::size_t>(j);
   Eigen::Matrix4d& T = data.joint_pose[u].matrix();
   if (axis == 0) {
@@ -535,6 +536,9 @@ inline bool rotationJacobian(const Model& model, const Data& data, int frame,
 inline bool frameJacobian(const Model& model, const Data& data, int frame,
                           Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> J) {
   if (!detail::jacobianArgumentsValid(model, data, frame, J.cols())) return false;
+  // A model without coordinates: nothing to write (a block of an empty J would offset a null
+  // pointer).
+  if (J.cols() == 0) return true;
   J.setZero();
   detail::addPointJacobianUnchecked(model, data, frame, Eigen::Vector3d::Zero(), 1.0,
                                     J.topRows<3>());
