@@ -3,9 +3,11 @@
 // kinematics calls with random values, hostile ones included (NaN, infinities, 1e-310, DBL_MAX,
 // wrong sizes, foreign objects). Set-up calls may throw the library's documented exceptions;
 // step() and solve() must not throw, and every step must keep the transaction invariant: Ok with
-// a finite q inside its limits, or a failure code with q bit for bit unchanged.
+// a finite q inside its limits (from a start outside them, no further out), or a failure code
+// with q bit for bit unchanged.
 #include <fuzzer/FuzzedDataProvider.h>
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
@@ -234,10 +236,12 @@ void checkedStep(wbik::Solver& solver, const wbik::Model& model, wbik::Data& dat
   if (!solver.options().clamp_position) return;
   for (int i = 0; i < model.nv(); ++i) {
     if (!model.velocityBounded(i) || solver.heldOut(i)) continue;
-    // A start outside the limits is clamped into them.
+    // Inside the limits stays inside; a start outside them is not pulled in at once but does
+    // not move further out (it returns at its velocity limit, docs/limits.md).
     const int p = model.positionIndexOfVelocity()[std::size_t(i)];
-    if (q[p] < model.lowerLimits()[p] || q[p] > model.upperLimits()[p])
-      finding("an ok step left a coordinate outside its limits");
+    const double lower = std::min(model.lowerLimits()[p], before[p]);
+    const double upper = std::max(model.upperLimits()[p], before[p]);
+    if (q[p] < lower || q[p] > upper) finding("an ok step moved a coordinate outside its limits");
   }
 }
 
