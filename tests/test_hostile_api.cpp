@@ -104,6 +104,20 @@ TEST(HostileApi, TheSolverRefusesTasksAndCostsOfAnotherModel) {
   }
 }
 
+TEST(HostileApi, TheSolverRefusesAModelWithoutCoordinates) {
+  // Its Jacobians have no columns; a step would offset null pointers into them.
+  wbik::ModelBuilder builder;
+  builder.addLink({"base"});
+  builder.addFrame("tool", "base", Eigen::Isometry3d(Eigen::Translation3d(0.1, 0.0, 0.0)));
+  const Model model = builder.build();
+  ASSERT_EQ(model.nv(), 0);
+  TaskSet tasks;
+  tasks.add<wbik::PositionTask>(model, "tool");
+  const std::string message = messageOf([&] { Solver solver(model, tasks, nullptr); });
+  EXPECT_NE(message.find("no coordinates"), std::string::npos) << message;
+  EXPECT_THROW(Solver(model, tasks, nullptr), wbik::ModelError);
+}
+
 TEST(HostileApi, TasksOnAModelWithAnAddedFrameNeedTheSolverOnThatModel) {
   // ModelBuilder(m).addFrame(...) builds a new model; tasks on it and a solver on m used to end
   // in a bare std::out_of_range from std::vector<bool>.

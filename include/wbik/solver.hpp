@@ -133,7 +133,8 @@ class Solver {
 
   /// `cost` may be null (no null-space motion, intervals stay at their reference); the model,
   /// task set and cost must outlive the solver (temporaries do not compile). Throws ModelError
-  /// when a task or the cost was built for another model (Model::id()), and
+  /// when a task or the cost was built for another model (Model::id()) or the model has no
+  /// coordinates, and
   /// std::invalid_argument for bad options.
   Solver(const Model& model, TaskSet& tasks, const Cost* cost, SolverOptions options = {})
       : model_(model),
@@ -147,6 +148,10 @@ class Solver {
         saturated_(std::max(tasks.maxDim(), 1), model.nv()) {
     validate(options);
     const int nv = model.nv();
+    if (nv == 0)
+      throw ModelError(
+          "Solver: the model has no coordinates (no moving joint): nothing to solve "
+          "for");
     const int m = std::max(tasks.maxDim(), 1);
     capacity_ = m;
     inverse_weight_.resize(nv);
@@ -323,16 +328,11 @@ class Solver {
     tasks_.error(task_error_.head(m));
     if (!detail::allFinite(task_error_.data(), m))
       return reject(status, StepCode::NumericalFailure);
-    task_velocity_.head(m) = (options_.gain / dt) * task_error_.head(m);
-    tasks_.applyOwnGains(task_error_.head(m), dt, task_velocity_.head(m));
-    // Held-out motion disturbs the tasks; the IK compensates it (Section II.B).
-    if (moving_held) {
-      for (int c : held_columns_) {
+    if (moving_held)
+      for (int c : held_columns_)
         if (!jacobian_.col(c).head(m).allFinite())
           return reject(status, StepCode::NumericalFailure);
-        task_velocity_.head(m) -= held_velocity_[c] * jacobian_.col(c).head(m);
-      }
-    }
+    commandTaskVelocity(m, dt);
     jointVelocity(m, task_velocity_, gradient_, qdot_, step_columns_);
     for (int c : held_columns_)
       qdot_[c] = held_velocity_[c];
@@ -636,16 +636,22 @@ class Solver {
     return factorized;
   }
 
-  // q-dot of eq. 2 left the box: the saturated solve (solver/saturated_solve.hpp) on the packed
-  // columns, each column no task writes clamped on its own (its motion is the null-space term
-  // alone), and the report of what is held where.
-  void saturate(int m, double dt, const double* q, SolverStatus& status) {
-    // The task velocity of step() again (task_velocity_ now holds A^-1 of it).
+  // The commanded task velocity into task_velocity_: each task's gain times its error per
+  // second, minus the task motion the held-out velocities cause, which the IK compensates
+  // (Section II.B). Their columns were checked finite by step().
+  void commandTaskVelocity(int m, double dt) {
     task_velocity_.head(m) = (options_.gain / dt) * task_error_.head(m);
     tasks_.applyOwnGains(task_error_.head(m), dt, task_velocity_.head(m));
     for (int c : held_columns_)
       if (held_velocity_[c] != 0.0)
         task_velocity_.head(m) -= held_velocity_[c] * jacobian_.col(c).head(m);
+  }
+
+  // q-dot of eq. 2 left the box: the saturated solve (solver/saturated_solve.hpp) on the packed
+  // columns, each column no task writes clamped on its own (its motion is the null-space term
+  // alone), and the report of what is held where.
+  void saturate(int m, double dt, const double* q, SolverStatus& status) {
+    commandTaskVelocity(m, dt);  // again: task_velocity_ now holds A^-1 of it
     const double alpha = options_.null_space_step;
     for (int c : step_columns_.packed)
       null_space_velocity_[c] = -alpha * active_weight_[c] * gradient_[c];
