@@ -72,6 +72,23 @@ add_library(wbik
   src/collision_loading.cpp
 )
 add_library(wbik::wbik ALIAS wbik)
+# The library is compiled as one translation unit, so that GCC inlines across the sources as it
+# did when the kernels were header-only (the tasks, intervals and kinematics into Solver::step).
+# A unity build rather than a hand-written file that includes the others: the sources stay an
+# ordinary list (tools and IDEs see each one), and the build stays correct with UNITY_BUILD off.
+# Helpers in anonymous namespaces must therefore have names unique across src/.
+set_target_properties(wbik PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+# With -fPIC (CMAKE_POSITION_INDEPENDENT_CODE) GCC assumes that any exported function may be
+# interposed at load time and neither inlines nor propagates across them; the library's own calls
+# are meant to bind to its own definitions.
+# The functions that moved out of the headers are no longer declared inline, and GCC's early
+# inliner (a growth budget of 14 instructions at -O3) then left calls that the header versions did
+# not have (TaskSet::update, the intervals' clip and slow-down, the saturated solve's helpers): the
+# pouring step counted 1.2 % more instructions without the larger budget and 1.3 % fewer with it
+# than before the move (callgrind, docs/performance.md). Inlining changes no floating-point
+# operation.
+target_compile_options(wbik PRIVATE -fno-semantic-interposition
+                       $<$<CXX_COMPILER_ID:GNU>:--param=early-inlining-insns=200>)
 target_include_directories(wbik PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
