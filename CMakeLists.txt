@@ -70,6 +70,7 @@ add_library(wbik
   src/urdf_loader.cpp
   src/collision_model.cpp
   src/collision_loading.cpp
+  src/kinematics.cpp
 )
 add_library(wbik::wbik ALIAS wbik)
 # The library is compiled as one translation unit, so that GCC inlines across the sources as it
