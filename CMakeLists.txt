@@ -71,6 +71,19 @@ add_library(wbik
   src/collision_model.cpp
   src/collision_loading.cpp
   src/kinematics.cpp
+  src/task.cpp
+  src/task_set.cpp
+  src/tasks/attitude_1d_task.cpp
+  src/tasks/attitude_2d_task.cpp
+  src/tasks/attitude_geometry.cpp
+  src/tasks/axes.cpp
+  src/tasks/center_of_mass_task.cpp
+  src/tasks/joint_task.cpp
+  src/tasks/look_at_task.cpp
+  src/tasks/orientation_task.cpp
+  src/tasks/pose_task.cpp
+  src/tasks/position_task.cpp
+  src/tasks/relative_position_task.cpp
 )
 add_library(wbik::wbik ALIAS wbik)
 # The library is compiled as one translation unit, so that GCC inlines across the sources as it

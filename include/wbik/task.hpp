@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "wbik/data.hpp"
-#include "wbik/detail/all_finite.hpp"
 #include "wbik/detail/compiler.hpp"
 #include "wbik/kinematics.hpp"
 #include "wbik/model.hpp"
@@ -19,9 +18,7 @@ namespace wbik {
 /// A frame argument of a task: "" is the world, anything else a frame of the model by name
 /// (unknown names throw ModelError). The world is the root link's frame, frame 0, which forward
 /// kinematics keeps at the identity and which no joint moves.
-inline int frameOrWorld(const Model& model, std::string_view name) {
-  return name.empty() ? 0 : model.frameIndex(name);
-}
+int frameOrWorld(const Model& model, std::string_view name);
 
 class Task {
  public:
@@ -39,13 +36,7 @@ class Task {
   /// The fraction of this task's error removed per step, as SolverOptions::gain is for every
   /// task without one of its own: the task's rows ask for gain * error / dt. In (0, 1]; throws
   /// std::invalid_argument, naming the task, otherwise (the old gain stays). Returns the task.
-  Task& setGain(double gain) {
-    if (!(gain > 0.0 && gain <= 1.0))
-      throw std::invalid_argument("task '" + name_ + "': gain must be in (0, 1], not " +
-                                  std::to_string(gain));
-    gain_ = gain;
-    return *this;
-  }
+  Task& setGain(double gain);
   /// Back to the solver's gain.
   void clearGain() { gain_ = 0.0; }
   /// The task's own gain, 0 when it has none (the solver's applies).
@@ -68,20 +59,13 @@ class Task {
   /// Appends the frames whose poses update() reads (frame indices; -1 entries for the world are
   /// ignored) and returns true, so that the solver updates only those and the joints on their
   /// paths. The default, false, means "any pose in Data": full forward kinematics each step.
-  virtual bool framesRead(std::vector<int>& frames) const {
-    (void)frames;
-    return false;
-  }
+  virtual bool framesRead(std::vector<int>& frames) const;
 
   /// Appends the coordinates (Jacobian columns) that update() may make non-zero and returns true,
   /// so that the solver leaves every other column out of its products; coordinates no task
   /// writes move by the null-space term alone, as eq. 2 gives for a zero column. The default,
   /// false, means "any column". Frame-based tasks return columnsOfFramesRead().
-  virtual bool columnsWritten(const Model& model, std::vector<int>& columns) const {
-    (void)model;
-    (void)columns;
-    return false;
-  }
+  virtual bool columnsWritten(const Model& model, std::vector<int>& columns) const;
 
   /// False when the user-given reference is not usable (NaN/Inf); the solver then rejects a step.
   virtual bool referenceIsValid() const = 0;
@@ -109,14 +93,7 @@ class Task {
 
   /// For a task that depends on q only through the poses of the frames it reads: the
   /// coordinates of the joints on those frames' paths to the root (false when framesRead is).
-  bool columnsOfFramesRead(const Model& model, std::vector<int>& columns) const {
-    std::vector<int> frames;
-    if (!framesRead(frames)) return false;
-    const KinematicSubset subset(model, frames);
-    for (int j : subset.joints())
-      columns.push_back(model.jointDofs()[static_cast<std::size_t>(j)]);
-    return true;
-  }
+  bool columnsOfFramesRead(const Model& model, std::vector<int>& columns) const;
 
  private:
   std::string name_;
@@ -131,12 +108,7 @@ class Task {
 /// Box and scalar intervals displace `x_cmd` around `x_ref` (eq. 10).
 class VectorTask : public Task {
  public:
-  VectorTask(std::string name, int dim, int command_size)
-      : Task(std::move(name), dim),
-        reference_(Eigen::VectorXd::Zero(command_size)),
-        command_(Eigen::VectorXd::Zero(command_size)),
-        previous_command_(Eigen::VectorXd::Zero(command_size)),
-        value_(Eigen::VectorXd::Zero(command_size)) {}
+  VectorTask(std::string name, int dim, int command_size);
 
   int commandSize() const { return static_cast<int>(reference_.size()); }
   /// The user's target x_ref: any Eigen vector or expression of commandSize() entries
@@ -149,10 +121,7 @@ class VectorTask : public Task {
     reference_ = reference;
   }
   /// For a task with a 1-D command (an angle, one joint): the same without building a vector.
-  void setReference(double reference) {
-    checkCommandSize(1, 1, "reference");
-    reference_[0] = reference;
-  }
+  void setReference(double reference);
   const Eigen::VectorXd& reference() const { return reference_; }
   /// x_cmd = x_ref + x_disp, what the error is measured against. Intervals set it each step;
   /// setCommand() takes any vector expression of commandSize() entries (size-checked as
@@ -167,17 +136,13 @@ class VectorTask : public Task {
   const Eigen::VectorXd& value() const { return value_; }
 
   void error(Eigen::Ref<Eigen::VectorXd> error) const override;
-  bool referenceIsValid() const override {
-    return detail::allFinite(reference_.data(), reference_.size());
-  }
+  bool referenceIsValid() const override;
   /// Keeps the command it replaces for rollback(); a swap of two pointers, no copy.
-  void resetCommand() override {
-    previous_command_.swap(command_);
-    command_ = reference_;
-  }
+  void resetCommand() override;
   void rollback() override { command_.swap(previous_command_); }
 
  protected:
+  // Inline, so that the templates above that call it let the compiler see the size check.
   void checkCommandSize(Eigen::Index rows, Eigen::Index cols, const char* what) const {
     if (cols != 1 || rows != reference_.size()) throwCommandSize(rows * cols, what);
   }
@@ -187,10 +152,7 @@ class VectorTask : public Task {
  private:
   friend class VectorInterval;  // writes the displaced command of a bound task in place
 
-  [[noreturn]] WBIK_NOINLINE void throwCommandSize(Eigen::Index size, const char* what) const {
-    throw std::invalid_argument("task '" + name() + "': " + what + " has " + std::to_string(size) +
-                                " entries, expected " + std::to_string(reference_.size()));
-  }
+  [[noreturn]] WBIK_NOINLINE void throwCommandSize(Eigen::Index size, const char* what) const;
 };
 
 /// A task whose command is a unit axis (the 2-D attitude, eq. 8): rows are the x and y
@@ -211,13 +173,8 @@ class AxisTask : public Task {
   /// rotation vector gx * row(0) + gy * row(1).
   const Eigen::Matrix3d& auxiliaryRotation() const { return aux_; }
 
-  bool referenceIsValid() const override {
-    return detail::allFinite(reference_.data(), reference_.size());
-  }
-  void resetCommand() override {
-    previous_command_ = command_;
-    command_ = reference_;
-  }
+  bool referenceIsValid() const override;
+  void resetCommand() override;
   void rollback() override { command_ = previous_command_; }
 
  protected:
@@ -227,18 +184,5 @@ class AxisTask : public Task {
   Eigen::Vector3d current_ = Eigen::Vector3d::UnitZ();
   Eigen::Matrix3d aux_ = Eigen::Matrix3d::Identity();
 };
-
-inline void VectorTask::error(Eigen::Ref<Eigen::VectorXd> error) const {
-  error.head(commandSize()) = command_ - value_;
-  error.tail(dim() - commandSize()).setZero();
-}
-
-inline void AxisTask::setReferenceAxis(const Eigen::Vector3d& axis) {
-  const double n = axis.norm();
-  if (!axis.allFinite() || n < 1e-12)
-    throw std::invalid_argument("task '" + name() +
-                                "': reference axis must be finite and non-zero");
-  reference_ = axis / n;
-}
 
 }  // namespace wbik

@@ -24,65 +24,34 @@ struct FrameAxis {
 namespace attitude_detail {
 
 /// `v` normalised. Throws std::invalid_argument naming `what` when `v` is zero or not finite.
-inline Eigen::Vector3d unitOrThrow(const Eigen::Vector3d& v, const std::string& what) {
-  const double n = v.norm();
-  if (!v.allFinite() || n < 1e-12)
-    throw std::invalid_argument(what + " must be finite and non-zero");
-  return v / n;
-}
+Eigen::Vector3d unitOrThrow(const Eigen::Vector3d& v, const std::string& what);
 
 /// `angle` moved into (-pi, pi] by whole turns.
-inline double wrapAngle(double angle) {
-  constexpr double kPi = 3.14159265358979323846;
-  if (angle > -kPi && angle <= kPi) return angle;
-  double wrapped = std::remainder(angle, 2.0 * kPi);  // in [-pi, pi]
-  if (wrapped <= -kPi) wrapped += 2.0 * kPi;
-  return wrapped;
-}
+double wrapAngle(double angle);
 
 /// Some unit vector orthogonal to the unit vector v: v crossed with the coordinate axis least
 /// aligned with it, so the result is never ill-conditioned.
-inline Eigen::Vector3d anyPerpendicular(const Eigen::Vector3d& v) {
-  Eigen::Index k;
-  v.cwiseAbs().minCoeff(&k);
-  return v.cross(Eigen::Vector3d::Unit(k)).normalized();
-}
+Eigen::Vector3d anyPerpendicular(const Eigen::Vector3d& v);
 
 /// Writes the part of `candidate` orthogonal to the unit vector `axis`, normalised, into `out`
 /// and returns true; returns false and leaves `out` alone when that part is shorter than
 /// `min_norm` (candidate nearly parallel to axis) or not finite.
-inline bool perpendicularPart(const Eigen::Vector3d& candidate, const Eigen::Vector3d& axis,
-                              double min_norm, Eigen::Vector3d& out) {
-  const Eigen::Vector3d p = candidate - candidate.dot(axis) * axis;
-  const double n = p.norm();
-  if (!(n >= min_norm) || !std::isfinite(n)) return false;
-  out = p / n;
-  return true;
-}
+bool perpendicularPart(const Eigen::Vector3d& candidate, const Eigen::Vector3d& axis,
+                       double min_norm, Eigen::Vector3d& out);
 
 /// `v` turned by the smallest rotation that takes the unit vector `from` onto the unit vector
 /// `to` (about from x to); returned unchanged when from and to are (nearly) opposite, where that
 /// rotation is not unique. Rodrigues' formula in the form R = I + [k]x + [k]x^2 / (1 + c).
-inline Eigen::Vector3d carriedAlong(const Eigen::Vector3d& v, const Eigen::Vector3d& from,
-                                    const Eigen::Vector3d& to) {
-  const double c = from.dot(to);
-  if (!(c > -1.0 + 1e-9)) return v;
-  const Eigen::Vector3d k = from.cross(to);
-  const Eigen::Vector3d kv = k.cross(v);
-  return v + kv + k.cross(kv) / (1.0 + c);
-}
+Eigen::Vector3d carriedAlong(const Eigen::Vector3d& v, const Eigen::Vector3d& from,
+                             const Eigen::Vector3d& to);
 
 /// A unit vector orthogonal to the unit vector `axis` that continues `previous` (a unit vector
 /// that was orthogonal to `previous_axis`): `previous` carried along by the rotation from
 /// `previous_axis` to `axis`, then re-orthogonalised. Falls back to anyPerpendicular(axis) only
 /// when nothing of `previous` survives, so consecutive calls never jump without need.
-inline Eigen::Vector3d continuedPerpendicular(const Eigen::Vector3d& previous,
-                                              const Eigen::Vector3d& previous_axis,
-                                              const Eigen::Vector3d& axis) {
-  Eigen::Vector3d out;
-  if (perpendicularPart(carriedAlong(previous, previous_axis, axis), axis, 1e-6, out)) return out;
-  return anyPerpendicular(axis);
-}
+Eigen::Vector3d continuedPerpendicular(const Eigen::Vector3d& previous,
+                                       const Eigen::Vector3d& previous_axis,
+                                       const Eigen::Vector3d& axis);
 
 /// A FrameAxis resolved against a model: frame index (-1 for the world) and unit axis.
 struct ResolvedAxis {
@@ -90,20 +59,12 @@ struct ResolvedAxis {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
 
   /// The direction in world coordinates, after forward kinematics.
-  Eigen::Vector3d world(const Data& data) const {
-    if (frame < 0) return axis;
-    return data.frame_pose[static_cast<std::size_t>(frame)].linear() * axis;
-  }
+  Eigen::Vector3d world(const Data& data) const;
 };
 
 /// Resolves `fa` by name (unknown names throw ModelError) and normalises its axis (a zero axis
 /// throws std::invalid_argument naming `what`).
-inline ResolvedAxis resolve(const Model& model, const FrameAxis& fa, const std::string& what) {
-  ResolvedAxis r;
-  r.frame = fa.frame.empty() ? -1 : model.frameIndex(fa.frame);
-  r.axis = unitOrThrow(fa.axis, what);
-  return r;
-}
+ResolvedAxis resolve(const Model& model, const FrameAxis& fa, const std::string& what);
 
 }  // namespace attitude_detail
 }  // namespace wbik
