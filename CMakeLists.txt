@@ -70,6 +70,13 @@ add_library(wbik
   src/urdf_loader.cpp
   src/collision_model.cpp
   src/collision_loading.cpp
+  src/intervals/box_interval.cpp
+  src/intervals/cone_interval.cpp
+  src/intervals/displacement_interval.cpp
+  src/intervals/ellipsoid_interval.cpp
+  src/intervals/scalar_interval.cpp
+  src/intervals/unit_sphere.cpp
+  src/intervals/vector_interval.cpp
   src/kinematics.cpp
   src/task.cpp
   src/task_set.cpp

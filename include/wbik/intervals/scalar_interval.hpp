@@ -14,20 +14,16 @@ class ScalarInterval : public BoxInterval {
  public:
   /// x_cmd in [x_ref + lower, x_ref + upper], lower <= 0 <= upper; alpha of eq. 10 = rate * dt
   /// (`rate` per second, `dt` the control period in s).
-  ScalarInterval(double lower, double upper, double rate, double dt)
-      : BoxInterval("ScalarInterval", Eigen::Matrix<double, 1, 1>(lower),
-                    Eigen::Matrix<double, 1, 1>(upper), rate, dt) {}
+  ScalarInterval(double lower, double upper, double rate, double dt);
 
   /// Throws std::invalid_argument, keeping the previous limits, unless lower <= 0 <= upper.
   /// A narrower interval holds the displacement inside at once. No allocation.
-  void setLimits(double lower, double upper) {
-    BoxInterval::setLimits(Eigen::Matrix<double, 1, 1>(lower), Eigen::Matrix<double, 1, 1>(upper));
-  }
+  void setLimits(double lower, double upper);
 
   double lower() const { return lowerLimits()[0]; }
   double upper() const { return upperLimits()[0]; }
   /// x_cmd - x_ref after the last apply() (0 before bind()).
-  double offset() const { return displacement().size() == 1 ? displacement()[0] : 0.0; }
+  double offset() const;
 };
 
 }  // namespace wbik

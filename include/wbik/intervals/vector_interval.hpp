@@ -10,7 +10,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "wbik/detail/all_finite.hpp"
 #include "wbik/intervals/displacement_interval.hpp"
 #include "wbik/task.hpp"
 
@@ -20,53 +19,17 @@ class VectorInterval : public DisplacementInterval {
  public:
   /// Throws std::invalid_argument unless `task` is a VectorTask whose command has as many
   /// entries as the interval has axes. Starts with a zero displacement.
-  void bind(Task& task) override {
-    auto* vector_task = dynamic_cast<VectorTask*>(&task);
-    if (vector_task == nullptr)
-      throw std::invalid_argument(std::string(kind()) + " needs a task with a vector command; '" +
-                                  task.name() +
-                                  "' is an axis task (use ConeInterval for axis tasks)");
-    if (shapeSize() != vector_task->commandSize())
-      throw std::invalid_argument(std::string(kind()) + " has " + std::to_string(shapeSize()) +
-                                  " axes but task '" + task.name() + "' commands " +
-                                  std::to_string(vector_task->commandSize()) + " values");
-    task_ = vector_task;
-    displacement_ = Eigen::VectorXd::Zero(shapeSize());
-    previous_displacement_ = Eigen::VectorXd::Zero(shapeSize());
-    step_ = Eigen::VectorXd::Zero(shapeSize());
-  }
+  void bind(Task& task) override;
 
   /// One step of eq. 10 on the first commandSize() entries of `task_gradient`. A non-finite
   /// gradient, or one with fewer entries than the command, moves nothing. Does nothing before
   /// bind(). No allocation, no throw.
-  void apply(const Eigen::Ref<const Eigen::VectorXd>& task_gradient) override {
-    if (task_ == nullptr) return;
-    // The displacement before the step is kept for rollback(): a swap of two pointers.
-    previous_displacement_.swap(displacement_);
-    if (task_gradient.size() >= step_.size()) {
-      step_ = -stepWidth() * task_gradient.head(step_.size());  // eq. 10
-      if (!detail::allFinite(step_.data(), step_.size())) step_.setZero();
-    } else {
-      step_.setZero();
-    }
-    if (slowDownBand() > 0.0) slowDown(previous_displacement_, step_);
-    capStep(step_);
-    displacement_ = previous_displacement_ + step_;
-    clip(displacement_);
-    writeCommand();
-  }
+  void apply(const Eigen::Ref<const Eigen::VectorXd>& task_gradient) override;
 
-  void rollback() override {
-    if (task_ != nullptr) displacement_.swap(previous_displacement_);
-  }
+  void rollback() override;
 
   /// Zero displacement; the task's command is its reference again.
-  void reset() override {
-    if (task_ == nullptr) return;
-    displacement_.setZero();
-    previous_displacement_.setZero();
-    writeCommand();
-  }
+  void reset() override;
 
   /// x_disp = x_cmd - x_ref after the last apply(), in the task's coordinates (empty before bind).
   const Eigen::VectorXd& displacement() const { return displacement_; }
@@ -85,23 +48,11 @@ class VectorInterval : public DisplacementInterval {
 
   bool isBound() const { return task_ != nullptr; }
   /// For setters that change the shape: the displacement is inside the new shape at once.
-  void clipDisplacement() {
-    if (task_ != nullptr) {
-      clip(displacement_);
-      previous_displacement_ = displacement_;
-    }
-  }
+  void clipDisplacement();
 
  private:
   // Straight into the bound task's command, which has the displacement's size by bind().
-  void writeCommand() {
-    const Eigen::VectorXd& reference = task_->reference();
-    Eigen::VectorXd& command = task_->command_;
-    // A zero entry copies the reference, so a zero-size interval reproduces it bit for bit
-    // (x + 0.0 would turn a reference of -0.0 into +0.0).
-    for (Eigen::Index i = 0; i < displacement_.size(); ++i)
-      command[i] = displacement_[i] == 0.0 ? reference[i] : reference[i] + displacement_[i];
-  }
+  void writeCommand();
 
   VectorTask* task_ = nullptr;
   Eigen::VectorXd displacement_, previous_displacement_, step_;
