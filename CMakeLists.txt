@@ -70,6 +70,15 @@ add_library(wbik
   src/urdf_loader.cpp
   src/collision_model.cpp
   src/collision_loading.cpp
+  src/collision/gjk.cpp
+  src/collision/pair_distance.cpp
+  src/collision/pair_search.cpp
+  src/collision/penetration.cpp
+  src/collision/segment_closest_points.cpp
+  src/collision/shape.cpp
+  src/collision/support.cpp
+  src/collision_cost.cpp
+  src/cost.cpp
   src/intervals/box_interval.cpp
   src/intervals/cone_interval.cpp
   src/intervals/displacement_interval.cpp
@@ -77,6 +86,7 @@ add_library(wbik
   src/intervals/scalar_interval.cpp
   src/intervals/unit_sphere.cpp
   src/intervals/vector_interval.cpp
+  src/joint_limit_cost.cpp
   src/kinematics.cpp
   src/task.cpp
   src/task_set.cpp
@@ -91,6 +101,7 @@ add_library(wbik
   src/tasks/pose_task.cpp
   src/tasks/position_task.cpp
   src/tasks/relative_position_task.cpp
+  src/weighted_cost_sum.cpp
 )
 add_library(wbik::wbik ALIAS wbik)
 # The library is compiled as one translation unit, so that GCC inlines across the sources as it

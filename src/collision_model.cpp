@@ -197,3 +197,16 @@ std::string CollisionModel::summary() const {
 }
 
 }  // namespace wbik::collision
+
+namespace wbik {
+
+namespace collision {
+
+Eigen::Isometry3d shapePose(const GeometryObject& g,
+                            const std::vector<Eigen::Isometry3d>& frame_poses) {
+  if (g.frame < 0) return g.placement;
+  return frame_poses[static_cast<std::size_t>(g.frame)] * g.placement;
+}
+
+}  // namespace collision
+}  // namespace wbik

@@ -23,10 +23,7 @@ class Cost {
                         Eigen::Ref<Eigen::VectorXd> gradient) const = 0;
   /// As Task::framesRead: appends the frames value() and gradient() read and returns true; the
   /// default, false, means any pose in Data.
-  virtual bool framesRead(std::vector<int>& frames) const {
-    (void)frames;
-    return false;
-  }
+  virtual bool framesRead(std::vector<int>& frames) const;
   /// Model::id() of the model the cost was built for, 0 when it does not say (costs of your own
   /// may call setModel()). The solver refuses a cost of another model at construction.
   std::uint64_t modelId() const { return model_id_; }

@@ -105,10 +105,7 @@ class CollisionModel {
 };
 
 /// World pose of shape i at the forward kinematics in `frame_poses` (Data::frame_pose).
-inline Eigen::Isometry3d shapePose(const GeometryObject& g,
-                                   const std::vector<Eigen::Isometry3d>& frame_poses) {
-  if (g.frame < 0) return g.placement;
-  return frame_poses[static_cast<std::size_t>(g.frame)] * g.placement;
-}
+Eigen::Isometry3d shapePose(const GeometryObject& g,
+                            const std::vector<Eigen::Isometry3d>& frame_poses);
 
 }  // namespace wbik::collision

@@ -15,12 +15,8 @@ namespace wbik::collision {
 
 namespace detail {
 
-inline Eigen::Vector3d groupCenter(const CollisionModel& model, const ShapeGroup& g,
-                                   const std::vector<Eigen::Isometry3d>& frame_poses) {
-  if (g.frame < 0)
-    return model.shapes()[static_cast<std::size_t>(g.shapes.front())].placement * g.center;
-  return frame_poses[static_cast<std::size_t>(g.frame)] * g.center;
-}
+Eigen::Vector3d groupCenter(const CollisionModel& model, const ShapeGroup& g,
+                            const std::vector<Eigen::Isometry3d>& frame_poses);
 
 /// Shared loop: cutoff() is read before each test, so that it may shrink as pairs are found.
 template <typename Cutoff, typename Visit>
@@ -78,19 +74,8 @@ struct ClosestPair {
 
 /// The pair with the least signed distance. The broad phase skips groups no closer than the best
 /// pair found so far.
-inline ClosestPair closestPair(const CollisionModel& model,
-                               const std::vector<Eigen::Isometry3d>& frame_poses,
-                               bool broad_phase = true, const DistanceOptions& options = {}) {
-  ClosestPair best;
-  best.result.distance = std::numeric_limits<double>::infinity();
-  best.checked = detail::searchPairs(
-      model, frame_poses, broad_phase, [&best] { return best.result.distance; },
-      [&best](int p, const DistanceResult& r) {
-        best.pair = p;
-        best.result = r;
-      },
-      options);
-  return best;
-}
+ClosestPair closestPair(const CollisionModel& model,
+                        const std::vector<Eigen::Isometry3d>& frame_poses, bool broad_phase = true,
+                        const DistanceOptions& options = {});
 
 }  // namespace wbik::collision
