@@ -78,7 +78,9 @@ add_library(wbik
   src/collision/shape.cpp
   src/collision/support.cpp
   src/collision_cost.cpp
+  src/configuration_space.cpp
   src/cost.cpp
+  src/data.cpp
   src/intervals/box_interval.cpp
   src/intervals/cone_interval.cpp
   src/intervals/displacement_interval.cpp
@@ -88,6 +90,10 @@ add_library(wbik
   src/intervals/vector_interval.cpp
   src/joint_limit_cost.cpp
   src/kinematics.cpp
+  src/solver.cpp
+  src/solver/joint_velocity_bounds.cpp
+  src/solver/saturated_solve.cpp
+  src/solver/saturation_report.cpp
   src/task.cpp
   src/task_set.cpp
   src/tasks/attitude_1d_task.cpp
@@ -101,6 +107,7 @@ add_library(wbik
   src/tasks/pose_task.cpp
   src/tasks/position_task.cpp
   src/tasks/relative_position_task.cpp
+  src/trajectory_recorder.cpp
   src/weighted_cost_sum.cpp
 )
 add_library(wbik::wbik ALIAS wbik)

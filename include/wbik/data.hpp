@@ -10,14 +10,7 @@
 namespace wbik {
 
 struct Data {
-  explicit Data(const Model& model)
-      : joint_position(model.numJoints()),
-        joint_sin(Eigen::VectorXd::Zero(model.numJoints())),
-        joint_cos(Eigen::VectorXd::Ones(model.numJoints())),
-        joint_pose(static_cast<std::size_t>(model.numJoints()), Eigen::Isometry3d::Identity()),
-        joint_axis(static_cast<std::size_t>(model.numJoints()), Eigen::Vector3d::Zero()),
-        frame_pose(static_cast<std::size_t>(model.numFrames()), Eigen::Isometry3d::Identity()),
-        model_id_(model.id()) {}
+  explicit Data(const Model& model);
 
   /// The Model::id() of the model the buffers are sized for. Solver::step and the kinematics
   /// functions refuse a Data of another model (their sizes need not match).

@@ -27,173 +27,51 @@ class JointVelocityBounds {
   /// `acceleration_limits`: empty (none) or nv entries > 0 (inf = none for that coordinate).
   /// `position_margin` >= 0 is kept from both position limits (at most half the range).
   JointVelocityBounds(const Model& model, bool position_limits, bool velocity_limits,
-                      double position_margin, const Eigen::VectorXd& acceleration_limits)
-      : model_(model) {
-    const int nv = model.nv();
-    held_.assign(static_cast<std::size_t>(nv), false);
-    lower_position_.resize(nv);
-    upper_position_.resize(nv);
-    velocity_limit_.resize(nv);
-    acceleration_limit_.resize(nv);
-    lower_.resize(nv);
-    upper_.resize(nv);
-    configure(position_limits, velocity_limits, position_margin, acceleration_limits);
-  }
+                      double position_margin, const Eigen::VectorXd& acceleration_limits);
 
   /// Throws std::invalid_argument (keeping the old settings) on a negative or non-finite margin
   /// or acceleration limits of the wrong size or not > 0.
   void configure(bool position_limits, bool velocity_limits, double position_margin,
-                 const Eigen::VectorXd& acceleration_limits) {
-    const int nv = model_.nv();
-    if (!std::isfinite(position_margin) || position_margin < 0.0)
-      throw std::invalid_argument("joint limits: position_margin must be finite and >= 0");
-    if (acceleration_limits.size() != 0 &&
-        (acceleration_limits.size() != nv || acceleration_limits.hasNaN() ||
-         (acceleration_limits.array() <= 0.0).any()))
-      throw std::invalid_argument(
-          "joint limits: acceleration_limits must be empty or nv values > 0 (inf = none)");
-    position_limits_ = position_limits;
-    velocity_limits_ = velocity_limits;
-    margin_ = position_margin;
-    accelerations_ = acceleration_limits;
-    has_acceleration_ = accelerations_.size() != 0 && accelerations_.array().isFinite().any();
-    update();
-  }
+                 const Eigen::VectorXd& acceleration_limits);
 
   /// Held-out coordinates (nv flags): no box.
-  void setHeldOut(const std::vector<bool>& held) {
-    if (held.size() != held_.size()) throw std::invalid_argument("joint limits: nv flags");
-    held_ = held;
-    update();
-  }
+  void setHeldOut(const std::vector<bool>& held);
 
   /// `q` here and below: the coordinates per velocity coordinate (q itself without a floating
   /// joint; Solver gathers them otherwise), read only where a position limit applies.
   /// The box for a step of width dt from q, after a step of velocity previous_qdot (read only
   /// when acceleration limits are set). Held-out coordinates get (-inf, inf).
-  void compute(const double* q, const double* previous_qdot, double dt) {
-    computeAndCheck(q, previous_qdot, dt, nullptr);
-  }
+  void compute(const double* q, const double* previous_qdot, double dt);
 
   /// compute(), and whether qdot (when not null) is inside the box, in one pass (the solver's
   /// check on every step).
-  bool computeAndCheck(const double* q, const double* previous_qdot, double dt,
-                       const double* qdot) {
-    const int nv = model_.nv();
-    const double inverse_dt = 1.0 / dt;
-    bool empty = false, inside = true;
-    if (!has_acceleration_) {
-      for (int i = 0; i < nv; ++i) {
-        // Unbounded coordinates have infinite position limits, and (inf - q) / dt stays inf.
-        const double v = velocity_limit_[i];
-        const double lo = std::max(-v, (lower_position_[i] - q[i]) * inverse_dt);
-        const double hi = std::min(v, (upper_position_[i] - q[i]) * inverse_dt);
-        lower_[i] = lo;
-        upper_[i] = hi;
-        empty |= !(lo <= hi);
-        if (qdot) inside &= (qdot[i] >= lo) & (qdot[i] <= hi);
-      }
-      if (empty)
-        for (int i = 0; i < nv; ++i)
-          if (!(lower_[i] <= upper_[i])) {
-            shrinkToNearest(i, -velocity_limit_[i], velocity_limit_[i], q[i], dt);
-            if (qdot) inside &= qdot[i] == lower_[i];
-          }
-      return inside;
-    }
-    for (int i = 0; i < nv; ++i) {
-      const double v = velocity_limit_[i], a = acceleration_limit_[i];
-      double lo = -v, hi = v;
-      if (std::isfinite(a)) {
-        const double change = a * dt;
-        lo = std::max(lo, previous_qdot[i] - change);
-        hi = std::min(hi, previous_qdot[i] + change);
-        // A previous velocity beyond today's velocity limit: the velocity limit comes first.
-        if (lo > hi) lo = hi = std::min(std::max(previous_qdot[i], -v), v);
-      }
-      lower_[i] = std::max(lo, lowerPositionBound(i, q[i], dt, inverse_dt));
-      upper_[i] = std::min(hi, upperPositionBound(i, q[i], dt, inverse_dt));
-      if (!(lower_[i] <= upper_[i])) shrinkToNearest(i, lo, hi, q[i], dt);
-      if (qdot)
-        inside &= static_cast<int>(qdot[i] >= lower_[i]) & static_cast<int>(qdot[i] <= upper_[i]);
-    }
-    return inside;
-  }
+  bool computeAndCheck(const double* q, const double* previous_qdot, double dt, const double* qdot);
 
   const Eigen::VectorXd& lower() const { return lower_; }
   const Eigen::VectorXd& upper() const { return upper_; }
 
   /// Is every entry of qdot inside its box? (A NaN is not.)
-  bool contains(const double* qdot) const {
-    bool inside = true;
-    for (Eigen::Index i = 0; i < lower_.size(); ++i)
-      inside &= static_cast<int>(qdot[i] >= lower_[i]) & static_cast<int>(qdot[i] <= upper_[i]);
-    return inside;
-  }
+  bool contains(const double* qdot) const;
 
   /// Which limit gives the bound `side` of coordinate i's box (as computed last, from q as given
   /// then): the position limit when it is the tightest, then velocity,
   /// then acceleration. For reports; not on the hot path.
-  LimitKind kindOf(int i, BoundSide side, const double* q, double dt) const {
-    const double bound = side == BoundSide::Upper ? upper_[i] : lower_[i];
-    const double inverse_dt = 1.0 / dt;
-    const double position = side == BoundSide::Upper ? upperPositionBound(i, q[i], dt, inverse_dt)
-                                                     : lowerPositionBound(i, q[i], dt, inverse_dt);
-    const double sign = side == BoundSide::Upper ? 1.0 : -1.0;
-    // Shrunk to a point outside the position interval (a start outside the limits).
-    if (lower_[i] == upper_[i] && !(lowerPositionBound(i, q[i], dt, inverse_dt) <= bound &&
-                                    bound <= upperPositionBound(i, q[i], dt, inverse_dt)))
-      return LimitKind::Position;
-    if (std::isfinite(position) && sign * position <= sign * bound) return LimitKind::Position;
-    if (std::isfinite(velocity_limit_[i]) && sign * bound >= velocity_limit_[i])
-      return LimitKind::Velocity;
-    return has_acceleration_ && std::isfinite(acceleration_limit_[i]) ? LimitKind::Acceleration
-                                                                      : LimitKind::Position;
-  }
+  LimitKind kindOf(int i, BoundSide side, const double* q, double dt) const;
 
   bool hasAccelerationLimits() const { return has_acceleration_; }
 
  private:
-  void update() {
-    const double inf = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < model_.nv(); ++i) {
-      const std::size_t u = static_cast<std::size_t>(i);
-      const bool held = held_[u];
-      const bool bounded = model_.velocityBounded(i) && position_limits_ && !held;
-      const double lower = model_.lowerLimitOfVelocity(i), upper = model_.upperLimitOfVelocity(i);
-      const double margin = bounded ? std::min(margin_, 0.5 * (upper - lower)) : 0.0;
-      lower_position_[i] = bounded ? lower + margin : -inf;
-      upper_position_[i] = bounded ? upper - margin : inf;
-      const double v = model_.velocityLimits()[i];
-      velocity_limit_[i] = velocity_limits_ && !held && v > 0.0 ? v : inf;
-      acceleration_limit_[i] =
-          has_acceleration_ && !held ? accelerations_[i] : std::numeric_limits<double>::infinity();
-    }
-    lower_.setConstant(-inf);
-    upper_.setConstant(inf);
-  }
+  void update();
 
   // The largest velocity v >= 0 from which the coordinate stops within `distance` after this
   // step at deceleration a: v dt + v^2 / (2 a) <= distance (the discrete braking distance is
   // shorter), so the next steps' boxes are never empty. distance / dt without acceleration limit.
-  static double stoppingVelocity(double distance, double a, double dt, double inverse_dt) {
-    if (!std::isfinite(a) || !(distance > 0.0)) return distance * inverse_dt;
-    return a * (std::sqrt(dt * dt + 2.0 * distance / a) - dt);
-  }
-  double upperPositionBound(int i, double q, double dt, double inverse_dt) const {
-    return stoppingVelocity(upper_position_[i] - q, acceleration_limit_[i], dt, inverse_dt);
-  }
-  double lowerPositionBound(int i, double q, double dt, double inverse_dt) const {
-    return -stoppingVelocity(q - lower_position_[i], acceleration_limit_[i], dt, inverse_dt);
-  }
+  static double stoppingVelocity(double distance, double a, double dt, double inverse_dt);
+  double upperPositionBound(int i, double q, double dt, double inverse_dt) const;
+  double lowerPositionBound(int i, double q, double dt, double inverse_dt) const;
 
   // The position interval misses [lo, hi]: the point of [lo, hi] nearest to it.
-  void shrinkToNearest(int i, double lo, double hi, double q, double dt) {
-    const double inverse_dt = 1.0 / dt;
-    const double position_hi = upperPositionBound(i, q, dt, inverse_dt);
-    const double point = position_hi < lo ? lo : hi;
-    lower_[i] = upper_[i] = point;
-  }
+  void shrinkToNearest(int i, double lo, double hi, double q, double dt);
 
   const Model& model_;
   bool position_limits_ = true, velocity_limits_ = true, has_acceleration_ = false;

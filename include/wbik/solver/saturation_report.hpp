@@ -17,17 +17,7 @@ namespace wbik {
 enum class LimitKind : std::uint8_t { Position, Velocity, Acceleration };
 enum class BoundSide : std::uint8_t { Lower, Upper };
 
-inline const char* toString(LimitKind kind) {
-  switch (kind) {
-    case LimitKind::Position:
-      return "position";
-    case LimitKind::Velocity:
-      return "velocity";
-    case LimitKind::Acceleration:
-      return "acceleration";
-  }
-  return "?";
-}
+const char* toString(LimitKind kind);
 
 // No default member initialisers: a status is made on every step, and only the first `count`
 // entries of its list are ever read.
@@ -64,20 +54,8 @@ struct SaturationReport {
 
   bool active() const { return count > 0; }
   int listed() const { return count < kCapacity ? count : kCapacity; }
-  void clear() {
-    task_scale = 1.0;
-    first_scaled_task = -1;
-    task_scales.fill(1.0);
-    rank_lost = false;
-    full_null_space = true;
-    count = 0;
-  }
-  void add(int dof, LimitKind limit, BoundSide side) {
-    if (count < kCapacity)
-      coordinates[static_cast<std::size_t>(count)] =
-          SaturatedCoordinate{static_cast<std::int32_t>(dof), limit, side};
-    ++count;
-  }
+  void clear();
+  void add(int dof, LimitKind limit, BoundSide side);
 };
 
 /// One line such as "task scale 0.734, null space cut, 2 saturated: head_1 (velocity, upper),
