@@ -78,6 +78,18 @@ add_test(NAME install_and_consume
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
 set_tests_properties(install_and_consume PROPERTIES LABELS packaging TIMEOUT 600)
 
+# The umbrella header's compile time (GCC, the compiler its figure is for). Serial, since the
+# figure is CPU time and a second compile on the same core would inflate it.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  get_target_property(wbik_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  list(GET wbik_eigen_include 0 wbik_eigen_include)
+  add_test(NAME umbrella_header_compile_time
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/umbrella_compile_time.sh ${CMAKE_CXX_COMPILER}
+      ${PROJECT_SOURCE_DIR}/include ${wbik_eigen_include} 3.0)
+  set_tests_properties(umbrella_header_compile_time PROPERTIES LABELS packaging RUN_SERIAL TRUE
+                       TIMEOUT 120)
+endif()
+
 # wbik-info (built when CLI11 and nlohmann-json are found): run on the bundled and shared models.
 if(TARGET wbik-info)
   add_executable(test_wbik_info tools/test_wbik_info.cpp)
