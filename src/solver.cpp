@@ -124,6 +124,7 @@ Solver::Solver(const Model& model, TaskSet& tasks, const Cost* cost, SolverOptio
   clamp_lower_.setZero(nv);
   clamp_upper_.setZero(nv);
   coordinates_.setZero(nv);
+  next_q_.setZero(model.nq());
   updateActiveColumns();
   jacobian_.setZero(m, nv);
   system_.setZero((m + 1) * (m + 1));
@@ -266,23 +267,34 @@ SolverStatus Solver::step(Data& data, Eigen::Ref<Eigen::VectorXd> q, double dt,
     if (!detail::allFiniteAfterStep(coordinates, qdot_.data(), dt, nv))
       return reject(status, StepCode::NonFiniteVelocity);
   }
+  // Integration on the configuration space (integrate(): a floating joint moves by the
+  // exponential of its twist); without a floating joint it is q + dt q-dot, fused with the
+  // clamp below. The exponential can overflow where q + dt q-dot did not (a finite twist times
+  // a huge dt), so a floating model's next q is checked before the step is accepted.
+  const bool floating = !model_.floatingJoints().empty();
+  if (floating) {
+    integrate(model_, q, qdot_, dt, next_q_);
+    if (!detail::allFinite(next_q_.data(), next_q_.size()))
+      return reject(status, StepCode::NonFiniteVelocity);
+  }
   tasks_.commit();
   saved_power_rows_ = 0;
   previous_qdot_ = qdot_;  // for the acceleration limits, also when they are set later
   // A safety net only: q-dot is inside the position look-ahead, so this clamp changes nothing
   // beyond rounding (tests/test_solver_limits.cpp checks q-dot itself). A coordinate that
   // started outside its range is not pulled in by it: it returns at its velocity limit.
-  // Integration on the configuration space (integrate(): a floating joint moves by the
-  // exponential of its twist); without a floating joint it is q + dt q-dot, fused with the
-  // clamp.
-  if (options_.clamp_position && model_.floatingJoints().empty()) {
-    for (int i = 0; i < nv; ++i) {
-      const double next = q[i] + dt * qdot_[i];
-      q[i] = std::min(std::max(next, std::min(clamp_lower_[i], q[i])),
-                      std::max(clamp_upper_[i], q[i]));
+  if (!floating) {
+    if (options_.clamp_position) {
+      for (int i = 0; i < nv; ++i) {
+        const double next = q[i] + dt * qdot_[i];
+        q[i] = std::min(std::max(next, std::min(clamp_lower_[i], q[i])),
+                        std::max(clamp_upper_[i], q[i]));
+      }
+    } else {
+      q += dt * qdot_;
     }
   } else {
-    integrate(model_, q, qdot_, dt, q);
+    q = next_q_;
     if (options_.clamp_position) {
       const auto& position_of = model_.positionIndexOfVelocity();
       for (int c = 0; c < nv; ++c) {

@@ -14,6 +14,7 @@
 
 #include "pouring_scenario.hpp"
 #include "support/arm_model.hpp"
+#include "support/task_test_helpers.hpp"
 #include "support/test_support.hpp"
 #include "wbik/intervals/box_interval.hpp"
 #include "wbik/joint_limit_cost.hpp"
@@ -116,6 +117,28 @@ TEST(HostileStep, AReferenceOf1e306MetresIsRejectedAndChangesNothing) {
   twin.faulty.relativePosition().setReference(reference);
   PouringState(twin.faulty).expectEqual(before);
   twin.expectTwinsStayEqual();
+}
+
+TEST(HostileStep, AFloatingBaseTwistThatOverflowsTheExponentialIsRejected) {
+  // dt * v is finite (q + dt v passes its check), but the SE(3) exponential of a rotation of
+  // 8.6e307 rad is not (found by fuzz_solver): the step is refused and nothing moves.
+  const wbik::Model& model = wbik_test::smallTree();
+  wbik::TaskSet tasks;
+  wbik::Solver solver(model, tasks, nullptr);
+  solver.setHeldOut({"base_wx"});
+  wbik::Data data(model);
+  Eigen::VectorXd q = model.zeroPoints();
+  const Eigen::VectorXd before = q;
+  Eigen::VectorXd held = Eigen::VectorXd::Zero(model.nv());
+  held[model.velocityIndex("base_wx")] = -0.477;
+  for (int k = 0; k < 3; ++k) {
+    const wbik::SolverStatus status = solver.step(data, q, DBL_MAX, held);
+    ASSERT_EQ(status.code, wbik::StepCode::NonFiniteVelocity) << wbik::toString(status.code);
+    EXPECT_TRUE(bitwiseEqual(q, before));
+  }
+  ASSERT_TRUE(solver.step(data, q, 0.01, held).ok());
+  EXPECT_TRUE(q.allFinite());
+  EXPECT_FALSE(bitwiseEqual(q, before));
 }
 
 TEST(HostileStep, ARejectedStepDoesNotMoveTheIntervalsOfThePaperCase) {

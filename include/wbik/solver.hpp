@@ -256,6 +256,7 @@ class Solver {
   std::vector<int> mimic_joints_;  // joints whose position is not their coordinate
   Eigen::VectorXd active_weight_, clamp_lower_, clamp_upper_;
   Eigen::VectorXd coordinates_;  // q per velocity coordinate (models with a floating joint)
+  Eigen::VectorXd next_q_;       // the integrated q before it is accepted (floating joints)
   JointVelocityBounds bounds_;
   SaturatedSolve saturated_;
   Eigen::MatrixXd jacobian_;
