@@ -2,6 +2,9 @@
 // hands, with the joint-limit cost in the null space, on robots of growing size: how the cost
 // of a step grows with the number of coordinates nv and of elementary joints. The _floating
 // case puts TALOS on a floating root joint (a base on SE(3), integrated by the exponential map).
+// BM_ConflictingStep/asimo21 adds a third task that pulls the left hand 5 cm away from the first
+// task's target, so that every step is damped; _weighted gives it weight 4 (Task::setWeight):
+// what the per-row damping of weighted tasks costs.
 
 #include <benchmark/benchmark.h>
 
@@ -61,15 +64,25 @@ struct HandsStep {
     if (robot.floating) o.root_joint = wbik::RootJoint::Floating;
     return o;
   }
-  explicit HandsStep(const Robot& robot) : model(wbik::loadUrdfFile(robot.path, options(robot))) {
+  /// conflict: 0 none, 1 a third task pulling the left hand elsewhere, 2 that task of weight 4.
+  explicit HandsStep(const Robot& robot, int conflict = 0)
+      : model(wbik::loadUrdfFile(robot.path, options(robot))) {
     auto& left = tasks.add<wbik::PositionTask>(model, robot.left_hand);
     auto& right = tasks.add<wbik::PositionTask>(model, robot.right_hand);
     wbik::forwardKinematics(model, data, model.zeroPoints());
     left.setReference(wbik::framePoint(data, left.frame(), Eigen::Vector3d::Zero()));
     right.setReference(wbik::framePoint(data, right.frame(), Eigen::Vector3d::Zero()));
+    if (conflict > 0) {
+      auto& pull = tasks.add<wbik::PositionTask>(model, robot.left_hand);
+      pull.setReference(left.reference() + Eigen::Vector3d(0.05, 0.0, 0.0));
+      if (conflict == 2) pull.setWeight(4.0);
+    }
     solver = std::make_unique<wbik::Solver>(model, tasks, &cost);
     q = pool[0];
-    if (!solver->step(data, q, 1e-3).ok()) fail(std::string("the 6-D step fails on ") + robot.name);
+    const wbik::SolverStatus status = solver->step(data, q, 1e-3);
+    if (!status.ok()) fail(std::string("the 6-D step fails on ") + robot.name);
+    if (conflict > 0 && !status.damped)
+      fail(std::string("the conflicting step is not damped on ") + robot.name);
   }
 };
 
@@ -99,6 +112,13 @@ void registerScalingBenchmarks() {
     steps.push_back(std::make_unique<HandsStep>(robot));
     benchmark::RegisterBenchmark((std::string("BM_Step6D/") + robot.name).c_str(), step6D,
                                  std::ref(*steps.back()));
+  }
+  const Robot asimo = robots().front();
+  for (int conflict : {1, 2}) {
+    steps.push_back(std::make_unique<HandsStep>(asimo, conflict));
+    benchmark::RegisterBenchmark(
+        conflict == 1 ? "BM_ConflictingStep/asimo21" : "BM_ConflictingStep/asimo21_weighted",
+        step6D, std::ref(*steps.back()));
   }
 }
 

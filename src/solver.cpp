@@ -132,6 +132,8 @@ Solver::Solver(const Model& model, TaskSet& tasks, const Cost* cost, SolverOptio
   inverse_factor_.setZero(m * m);
   inverse_diagonal_.setZero(m);
   softness_.setZero(m);
+  row_inverse_weight_.setOnes(m);
+  saved_diagonal_.setZero(m);
   regularization_.setZero(m);
   task_error_.setZero(m);
   task_velocity_.setZero(m);
@@ -514,15 +516,26 @@ bool Solver::factorize(int m, const Eigen::Ref<const Eigen::VectorXd>& gradient,
     damping = (1.0 - r * r) * options_.max_damping;
   }
   // A must factorise; if it does not (more rows than DoFs, duplicated tasks), add more.
+  // The damping of a task's rows is divided by its weight (Task::setWeight); weights are
+  // read only when there is damping to apply, and only for the task set's own rows.
   double extra = damping;
-  if (!factorized || extra > 0.0) factorized = cholesky(m, extra);
+  bool weighted = false;
+  if (!factorized || extra > 0.0) {
+    weighted = with_softness && tasks_.rowInverseWeights(row_inverse_weight_.head(m));
+    factorized = dampedCholesky(m, extra, weighted);
+  }
   for (int k = 0; k < 200 && !factorized; ++k) {
     extra = std::max(2.0 * extra, 1e-12 + options_.max_damping);
-    factorized = cholesky(m, extra);
+    factorized = dampedCholesky(m, extra, weighted);
   }
   status.damping = extra;
   status.damped = extra > 0.0;
-  if (extra > 0.0) regularization_.head(m).array() += extra;
+  if (extra > 0.0) {
+    if (weighted)
+      regularization_.head(m) += extra * row_inverse_weight_.head(m);
+    else
+      regularization_.head(m).array() += extra;
+  }
   return factorized;
 }
 
@@ -620,6 +633,19 @@ double Solver::achievedFraction(int b, int m) const {
 bool Solver::cholesky(int m, double lambda2) {
   return detail::factorLdlt(m, system_.data(), lambda2, factor_.data(), inverse_diagonal_.data(),
                             work_m_.data());
+}
+
+bool Solver::dampedCholesky(int m, double lambda2, bool weighted) {
+  if (!weighted || lambda2 == 0.0) return cholesky(m, lambda2);
+  double* A = system_.data();
+  for (int r = 0; r < m; ++r) {
+    saved_diagonal_[r] = A[r * m + r];
+    A[r * m + r] += lambda2 * row_inverse_weight_[r];
+  }
+  const bool factorized = cholesky(m, 0.0);
+  for (int r = 0; r < m; ++r)
+    A[r * m + r] = saved_diagonal_[r];
+  return factorized;
 }
 
 void Solver::solveInPlace(int m, double* b) const {

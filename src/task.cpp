@@ -28,6 +28,14 @@ Task& Task::setGain(double gain) {
   return *this;
 }
 
+Task& Task::setWeight(double weight) {
+  if (!(weight >= kMinWeight && weight <= kMaxWeight))
+    throw std::invalid_argument("task '" + name_ + "': weight must be in [1e-06, 1e+06], not " +
+                                std::to_string(weight));
+  weight_ = weight;
+  return *this;
+}
+
 bool Task::framesRead(std::vector<int>& frames) const {
   (void)frames;
   return false;

@@ -130,6 +130,17 @@ void TaskSet::rowSoftness(Eigen::Ref<Eigen::VectorXd> softness) const {
     if (e.task->active()) e.task->rowSoftness(softness.segment(e.row, e.task->dim()));
 }
 
+bool TaskSet::rowInverseWeights(Eigen::Ref<Eigen::VectorXd> inverse_weights) const {
+  bool weighted = false;
+  for (const Entry& e : entries_)
+    weighted |= e.task->active() && e.task->weight() != 1.0;
+  if (!weighted) return false;
+  for (const Entry& e : entries_)
+    if (e.task->active())
+      inverse_weights.segment(e.row, e.task->dim()).setConstant(1.0 / e.task->weight());
+  return true;
+}
+
 bool TaskSet::hasIntervals() const {
   for (const Entry& e : entries_)
     if (e.task->active() && e.interval) return true;

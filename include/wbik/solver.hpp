@@ -228,6 +228,9 @@ class Solver {
 
   // A + lambda2 I = L D L^T into factor_ and inverse_diagonal_; false when not positive definite.
   bool cholesky(int m, double lambda2);
+  // cholesky() with lambda2 / w on the diagonal of each row r of a task of weight w
+  // (row_inverse_weight_) when `weighted`; A itself is left as it was.
+  bool dampedCholesky(int m, double lambda2, bool weighted);
 
   // b[0..m) <- A^-1 b with the factors of the last factorisation.
   void solveInPlace(int m, double* b) const;
@@ -262,6 +265,7 @@ class Solver {
   Eigen::MatrixXd jacobian_;
   // capacity^2 entries each; the first m^2 hold the packed m x m matrices of the current step.
   Eigen::VectorXd system_, factor_, inverse_factor_, inverse_diagonal_;
+  Eigen::VectorXd row_inverse_weight_, saved_diagonal_;  // Task::setWeight, per row
   Eigen::VectorXd softness_, regularization_, task_error_, task_velocity_, task_gradient_, work_m_,
       power_vector_;
   Eigen::VectorXd saved_power_vector_;  // power_vector_ before the step, for reject()

@@ -42,6 +42,18 @@ class Task {
   /// The task's own gain, 0 when it has none (the solver's applies).
   double gain() const { return gain_; }
 
+  /// Smallest and largest weight setWeight() accepts.
+  static constexpr double kMinWeight = 1e-6;
+  static constexpr double kMaxWeight = 1e6;
+  /// The weight of this task's rows where the tasks cannot all be met (they conflict, or the
+  /// stack is near a singularity) and the solver damps them: row r is damped by lambda^2 / w,
+  /// so that the step, repeated, converges to the weighted least-squares compromise
+  /// min sum_tasks w ||error||^2 instead of the unweighted one. Where the tasks can all be met
+  /// (no damping), weights change nothing. 1 by default; in [kMinWeight, kMaxWeight], else
+  /// std::invalid_argument naming the task (the old weight stays). Returns the task.
+  Task& setWeight(double weight);
+  double weight() const { return weight_; }
+
   /// After forwardKinematics: caches the task's current value and writes its Jacobian
   /// (dim x nv), in the task's velocity coordinates, into `jacobian`. No allocation.
   virtual void update(const Model& model, const Data& data,
@@ -100,6 +112,7 @@ class Task {
   int dim_;
   bool active_ = true;
   double gain_ = 0.0;
+  double weight_ = 1.0;
   std::uint64_t model_id_ = 0;
 };
 

@@ -99,6 +99,9 @@ class TaskSet {
   void applyOwnGains(const Eigen::Ref<const Eigen::VectorXd>& error, double dt,
                      Eigen::Ref<Eigen::VectorXd> velocity) const;
   void rowSoftness(Eigen::Ref<Eigen::VectorXd> softness) const;
+  /// 1 / weight of each row of the active tasks (Task::setWeight); false, with nothing written,
+  /// when every active task has weight 1.
+  bool rowInverseWeights(Eigen::Ref<Eigen::VectorXd> inverse_weights) const;
   bool hasIntervals() const;
   /// Hands each active task's interval its slice of dH/dx (eq. 9) and lets it move the command.
   void applyIntervals(const Eigen::Ref<const Eigen::VectorXd>& task_gradient);

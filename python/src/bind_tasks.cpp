@@ -174,6 +174,10 @@ void bindTasks(py::module_& m) {
            "the fraction of this task's error removed per step, in (0, 1] (else ValueError)")
       .def("clear_gain", &Task::clearGain, "back to the solver's gain")
       .def_property_readonly("gain", &Task::gain, "the task's own gain, 0 for the solver's")
+      .def("set_weight", &Task::setWeight, py::arg("weight"), py::return_value_policy::reference,
+           "the weight of this task's rows where the solver damps conflicting tasks: the "
+           "damping is divided by it; in [1e-6, 1e6] (else ValueError)")
+      .def_property_readonly("weight", &Task::weight, "the task's weight, 1 by default")
       .def(
           "update",
           [](Task& task, const Model& model, const Data& data) {

@@ -85,6 +85,32 @@ def test_a_task_gain_removes_its_fraction_of_the_error(arm):
     assert task.gain == 0.0
 
 
+def test_conflicting_weighted_tasks_settle_at_the_weighted_mean(arm):
+    q = np.array([0.3, 0.5, -0.8, 0.02])
+    data = wbik.Data(arm)
+    slider = arm.frame_index("slider")
+    wbik.forward_kinematics(arm, data, q)
+    a = data.frame_pose[slider][:3, 3] + [0.02, -0.01, 0.01]
+    b = data.frame_pose[slider][:3, 3] + [-0.01, 0.02, -0.01]
+    tasks = wbik.TaskSet()
+    toward_a = tasks.add_position_task(arm, "slider")
+    toward_b = tasks.add_position_task(arm, "slider")
+    toward_a.set_reference(a)
+    toward_b.set_reference(b)
+    assert toward_a.weight == 1.0 and toward_a.set_weight(3.0) is toward_a
+    with pytest.raises(ValueError, match=r"task 'position\(slider\)': weight must be in"):
+        toward_b.set_weight(0.0)
+    assert toward_b.weight == 1.0
+    options = wbik.SolverOptions()
+    options.gain = 0.05  # slow enough to stay inside the velocity limits
+    solver = wbik.Solver(arm, tasks, None, options)
+    for _ in range(2000):
+        status = solver.step(data, q, 0.01)
+        assert status.ok() and status.damped and status.saturation.count == 0
+    wbik.forward_kinematics(arm, data, q)
+    np.testing.assert_allclose(data.frame_pose[slider][:3, 3], (3.0 * a + b) / 4.0, atol=1e-9)
+
+
 def test_q_must_be_a_writable_contiguous_float64_array(arm):
     tasks, task, cost, solver = reaching_set_up(arm, [0.1, 0.1, 0.5])
     data = wbik.Data(arm)
