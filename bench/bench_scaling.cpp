@@ -87,12 +87,17 @@ struct HandsStep {
 };
 
 void step6D(benchmark::State& state, HandsStep& step) {
+  double saturated = 0.0;
   for (auto _ : state) {
     step.q = step.pool.next();
-    benchmark::DoNotOptimize(step.solver->step(step.data, step.q, 1e-3));
+    const wbik::SolverStatus status = step.solver->step(step.data, step.q, 1e-3);
+    saturated += status.saturation.count;
     benchmark::DoNotOptimize(step.q.data());
     benchmark::ClobberMemory();
   }
+  // The pool's random configurations are far from the targets: most steps reach speed limits.
+  state.counters["saturated_per_step"] =
+      benchmark::Counter(saturated, benchmark::Counter::kAvgIterations);
   state.counters["nq"] = step.model.nq();
   state.counters["nv"] = step.model.nv();
   state.counters["joints"] = step.model.numJoints();
