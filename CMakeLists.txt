@@ -70,6 +70,7 @@ add_library(wbik
   src/urdf_loader.cpp
   src/collision_model.cpp
   src/collision_loading.cpp
+  src/collision/distance_derivative.cpp
   src/collision/gjk.cpp
   src/collision/pair_distance.cpp
   src/collision/pair_search.cpp
@@ -77,6 +78,7 @@ add_library(wbik
   src/collision/segment_closest_points.cpp
   src/collision/shape.cpp
   src/collision/support.cpp
+  src/collision_constraint.cpp
   src/collision_cost.cpp
   src/configuration_space.cpp
   src/cost.cpp

@@ -95,6 +95,7 @@ inline void reportCheck(const char* what, double max_difference, double toleranc
 void registerKinematicsBenchmarks();
 void registerPouringBenchmarks();
 void registerSaturatedBenchmarks();
+void registerConstrainedBenchmarks();
 void registerScalingBenchmarks();
 void registerCollisionBenchmarks();
 void registerIntervalBenchmarks();

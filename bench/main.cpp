@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   wbik_bench::registerSaturatedBenchmarks();
   wbik_bench::registerScalingBenchmarks();
   wbik_bench::registerCollisionBenchmarks();
+  wbik_bench::registerConstrainedBenchmarks();
   wbik_bench::registerIntervalBenchmarks();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "wbik/collision/collision_model.hpp"
+#include "wbik/collision/distance_derivative.hpp"
 #include "wbik/collision/pair_search.hpp"
 #include "wbik/cost.hpp"
-#include "wbik/detail/kinematics.hpp"
 #include "wbik/kinematics.hpp"
 
 namespace wbik {
@@ -51,29 +51,18 @@ void CollisionCost::gradient(const Model& model, const Data& data,
       collision_, data.frame_pose, safety_, [&](int p, const collision::DistanceResult& r) {
         const double slope = -weight_ * (safety_ - r.distance) / (safety_ * safety_);
         const collision::CollisionPair& pair = pairs[static_cast<std::size_t>(p)];
-        addDistanceGradient(model, data, shapes[static_cast<std::size_t>(pair.second)].frame,
-                            r.point_b, r.normal, slope, g);
-        addDistanceGradient(model, data, shapes[static_cast<std::size_t>(pair.first)].frame,
-                            r.point_a, r.normal, -slope, g);
+        collision::addPointDistanceDerivative(model, data,
+                                              shapes[static_cast<std::size_t>(pair.second)].frame,
+                                              r.point_b, r.normal, slope, g);
+        collision::addPointDistanceDerivative(model, data,
+                                              shapes[static_cast<std::size_t>(pair.first)].frame,
+                                              r.point_a, r.normal, -slope, g);
       });
 }
 
 bool CollisionCost::framesRead(std::vector<int>& frames) const {
   frames.insert(frames.end(), frames_.begin(), frames_.end());
   return true;
-}
-
-void CollisionCost::addDistanceGradient(const Model& model, const Data& data, int frame,
-                                        const Eigen::Vector3d& p, const Eigen::Vector3d& n,
-                                        double scale, Eigen::Ref<Eigen::VectorXd> g) {
-  if (frame < 0) return;  // a world obstacle does not move with q
-  detail::forEachJointOnPath(model, frame, [&](std::size_t u) {
-    const Eigen::Vector3d& axis = data.joint_axis[u];
-    const double column = model.jointTypes()[u] == ElementaryJointType::Revolute
-                              ? n.dot(axis.cross(p - data.joint_pose[u].translation()))
-                              : n.dot(axis);
-    g[model.jointDofs()[u]] += scale * model.mimicMultipliers()[u] * column;
-  });
 }
 
 }  // namespace wbik

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "wbik/collision_constraint.hpp"
 #include "wbik/configuration_space.hpp"
 #include "wbik/cost.hpp"
 #include "wbik/data.hpp"
@@ -90,7 +91,8 @@ Solver::Solver(const Model& model, TaskSet& tasks, const Cost* cost, SolverOptio
       written_(writtenColumns(model, tasks)),
       bounds_(model, options.clamp_position, options.clamp_velocity, options.position_margin,
               options.acceleration_limits),
-      saturated_(std::max(tasks.maxDim(), 1), model.nv()) {
+      saturated_(std::max(tasks.maxDim(), 1), model.nv()),
+      constrained_(1, model.nv()) {
   validate(options);
   const int nv = model.nv();
   if (nv == 0)
@@ -183,6 +185,40 @@ void Solver::setInverseWeights(const Eigen::Ref<const Eigen::VectorXd>& inverse_
   updateActiveColumns();
 }
 
+void Solver::setCollisionConstraint(CollisionConstraint* constraint) {
+  if (constraint && constraint->modelId() != model_.id())
+    throw ModelError(
+        "Solver::setCollisionConstraint: the constraint was built for another model than the "
+        "solver's");
+  CollisionConstraint* const previous = constraint_;
+  constraint_ = constraint;
+  try {
+    kinematics_ = currentSubset();
+  } catch (...) {
+    constraint_ = previous;
+    throw;
+  }
+  const int pairs = constraint ? constraint->options().max_pairs : 0;
+  const int rows = capacity_ + pairs;
+  const int nv = model_.nv();
+  constrained_ = SaturatedSolve(constraint ? rows : 1, nv);
+  constrained_jacobian_.setZero(constraint ? rows : 0, constraint ? nv : 0);
+  constrained_velocity_.setZero(rows);
+  constrained_regularization_.setZero(rows);
+  constrained_row_ends_.clear();
+  constrained_row_ends_.reserve(static_cast<std::size_t>(capacity_ + pairs));
+  active_rows_.clear();
+  active_rows_.reserve(static_cast<std::size_t>(pairs));
+  row_active_.assign(static_cast<std::size_t>(pairs), false);
+}
+
+KinematicSubset Solver::currentSubset() {
+  std::vector<int> frames;
+  const bool known = tasks_.framesRead(frames) && (!cost_ || cost_->framesRead(frames));
+  if (constraint_) constraint_->framesRead(frames);
+  return known ? KinematicSubset(model_, frames) : KinematicSubset(model_);
+}
+
 SolverStatus Solver::step(Data& data, Eigen::Ref<Eigen::VectorXd> q, double dt) {
   return step(data, q, dt, Eigen::VectorXd::Map(held_velocity_.data(), 0));
 }
@@ -225,6 +261,8 @@ SolverStatus Solver::step(Data& data, Eigen::Ref<Eigen::VectorXd> q, double dt,
   // be NaN, and a NaN rotation spreads into every column a task multiplies by it.
   for (int j : mimic_joints_)
     if (!std::isfinite(data.joint_position[j])) return fail(status, StepCode::InvalidConfiguration);
+  // The pairs the distance constraints hold in this step, at the configuration it starts from.
+  const int constrained_pairs = constraint_ ? constraint_->update(model_, data, dt) : 0;
   // From here on a failure goes through reject(), which undoes what the step changed.
   tasks_.resetCommands();
   const int m = tasks_.update(model_, data, jacobian_);
@@ -266,6 +304,11 @@ SolverStatus Solver::step(Data& data, Eigen::Ref<Eigen::VectorXd> q, double dt,
   // stands), the saturated solve otherwise.
   if (!bounds_.computeAndCheck(coordinates, previous_qdot_.data(), dt, qdot_.data())) {
     saturate(m, dt, coordinates, status);
+    if (!detail::allFiniteAfterStep(coordinates, qdot_.data(), dt, nv))
+      return reject(status, StepCode::NonFiniteVelocity);
+  }
+  if (constrained_pairs > 0) {
+    enforceDistances(m, constrained_pairs, dt, coordinates, status);
     if (!detail::allFiniteAfterStep(coordinates, qdot_.data(), dt, nv))
       return reject(status, StepCode::NonFiniteVelocity);
   }
@@ -547,6 +590,19 @@ void Solver::commandTaskVelocity(int m, double dt) {
       task_velocity_.head(m) -= held_velocity_[c] * jacobian_.col(c).head(m);
 }
 
+void Solver::buildTaskBlocks() {
+  // Each task its own block, in the task set's order (the prioritised form).
+  task_row_ends_.clear();
+  task_of_row_block_.clear();
+  for (int t = 0; t < tasks_.numTasks(); ++t) {
+    const Task& task = tasks_.task(t);
+    if (!task.active() || task.dim() == 0 || task_row_ends_.size() == task_row_ends_.capacity())
+      continue;
+    task_row_ends_.push_back(tasks_.rowOffset(t) + task.dim());
+    task_of_row_block_.push_back(t);
+  }
+}
+
 void Solver::saturate(int m, double dt, const double* q, SolverStatus& status) {
   commandTaskVelocity(m, dt);  // again: task_velocity_ now holds A^-1 of it
   const double alpha = options_.null_space_step;
@@ -564,56 +620,170 @@ void Solver::saturate(int m, double dt, const double* q, SolverStatus& status) {
   problem.null_space_velocity = null_space_velocity_.data();
   problem.lower = bounds_.lower().data();
   problem.upper = bounds_.upper().data();
-  // Each task its own block, in the task set's order (the prioritised form).
-  task_row_ends_.clear();
-  task_of_row_block_.clear();
-  for (int t = 0; t < tasks_.numTasks(); ++t) {
-    const Task& task = tasks_.task(t);
-    if (!task.active() || task.dim() == 0 || task_row_ends_.size() == task_row_ends_.capacity())
-      continue;
-    task_row_ends_.push_back(tasks_.rowOffset(t) + task.dim());
-    task_of_row_block_.push_back(t);
-  }
+  buildTaskBlocks();
   problem.task_row_ends = task_row_ends_.data();
   problem.num_tasks = static_cast<int>(task_row_ends_.size());
   problem.rank_loss_damping = options_.max_damping;
-  SaturatedSolveResult result = saturated_.solve(problem, qdot_.data());
-
+  const SaturatedSolveResult result = saturated_.solve(problem, qdot_.data());
+  reportSaturation(saturated_, result, 0, m, dt, q, status, status.damped);
   SaturationReport& report = status.saturation;
+  for (int c : step_columns_.gradient_only) {
+    const double lo = bounds_.lower()[c], hi = bounds_.upper()[c];
+    const BoundSide side = qdot_[c] > hi ? BoundSide::Upper : BoundSide::Lower;
+    if (qdot_[c] > hi || qdot_[c] < lo) {
+      qdot_[c] = side == BoundSide::Upper ? hi : lo;
+      const LimitKind kind = bounds_.kindOf(c, side, q, dt);
+      report.add(c, kind, side);
+      (kind == LimitKind::Position ? status.position_clamped : status.velocity_clamped) = true;
+      report.full_null_space = false;
+    }
+  }
+}
 
+void Solver::reportSaturation(const SaturatedSolve& solve, const SaturatedSolveResult& result,
+                              int first_block, int m, double dt, const double* q,
+                              SolverStatus& status, bool soft) {
+  SaturationReport& report = status.saturation;
   report.rank_lost = result.rank_lost;
-  for (int b = problem.num_tasks; b-- > 0;) {
+  double task_scale = 1.0;
+  for (int b = static_cast<int>(task_row_ends_.size()); b-- > 0;) {
     const int task = task_of_row_block_[static_cast<std::size_t>(b)];
-    double scale = saturated_.taskScale(b);
-    // Damped (near a singularity), the path treats the damping as softness and may run to
-    // s = 1 with the task far from met: report at most the part of xdot achieved along it.
-    if (status.damped) scale = std::min(scale, achievedFraction(b, m));
-    result.task_scale = std::min(result.task_scale, scale);
+    double scale = solve.taskScale(first_block + b);
+    // Soft rows (damped near a singularity, or against the distance constraints) let the path
+    // run to s = 1 with the task far from met: report at most the part of xdot achieved along it.
+    if (soft) scale = std::min(scale, achievedFraction(b, m));
+    task_scale = std::min(task_scale, scale);
     if (task < SaturationReport::kTaskCapacity)
       report.task_scales[static_cast<std::size_t>(task)] = scale;
     if (scale < 1.0) report.first_scaled_task = task;
   }
-  report.task_scale = result.task_scale;
+  report.task_scale = task_scale;
   report.full_null_space = result.full_null_space;
-  auto add = [&](int c, BoundSide side) {
+  for (int c : solve.fixedInOrder()) {
+    const BoundSide side =
+        solve.state(c) == BoundState::AtUpper ? BoundSide::Upper : BoundSide::Lower;
     const LimitKind kind = bounds_.kindOf(c, side, q, dt);
     report.add(c, kind, side);
     (kind == LimitKind::Position ? status.position_clamped : status.velocity_clamped) = true;
-  };
-  for (int c : saturated_.fixedInOrder())
-    add(c, saturated_.state(c) == BoundState::AtUpper ? BoundSide::Upper : BoundSide::Lower);
-  for (int c : step_columns_.gradient_only) {
-    const double lo = bounds_.lower()[c], hi = bounds_.upper()[c];
-    if (qdot_[c] > hi) {
-      qdot_[c] = hi;
-      add(c, BoundSide::Upper);
-      report.full_null_space = false;
-    } else if (qdot_[c] < lo) {
-      qdot_[c] = lo;
-      add(c, BoundSide::Lower);
-      report.full_null_space = false;
-    }
   }
+}
+
+void Solver::enforceDistances(int m, int pairs, double dt, const double* q, SolverStatus& status) {
+  const CollisionConstraint& constraint = *constraint_;
+  DistanceReport& report = status.distances;
+  report.pairs = pairs;
+  report.closest_pair = constraint.pair(constraint.closestRow());
+  report.closest_distance = constraint.distance(constraint.closestRow());
+  // d_dot of row k at qdot_ (held-out coordinates at their given velocity) below its bound. The
+  // tolerance covers the trace of regularisation a held row keeps (1e-12 against the tasks'
+  // lambda^2, times the velocity the tasks ask for): 1e-6 m/s, a micrometre per second.
+  auto broken = [&](int k) {
+    const double bound = constraint.bound(k);
+    return constraint.gradient(k).dot(qdot_) < bound - 1e-6 * (1.0 + std::abs(bound));
+  };
+
+  // A row no free coordinate moves (a shape whose frame only held-out coordinates move) cannot
+  // be held by the solve.
+  auto controllable = [&](int k) {
+    const auto g = constraint.gradient(k);
+    for (int c : solve_columns_.packed)
+      if (g[c] != 0.0) return true;
+    return false;
+  };
+  // The inactive row broken the most, -1 when none is.
+  auto mostBroken = [&]() {
+    int worst = -1;
+    double worst_gap = 0.0;
+    for (int k = 0; k < pairs; ++k) {
+      if (row_active_[static_cast<std::size_t>(k)] || !broken(k) || !controllable(k)) continue;
+      const double gap = constraint.bound(k) - constraint.gradient(k).dot(qdot_);
+      if (worst < 0 || gap > worst_gap) worst = k, worst_gap = gap;
+    }
+    return worst;
+  };
+  active_rows_.clear();
+  std::fill(row_active_.begin(), row_active_.end(), false);
+  const int first = mostBroken();
+  if (first >= 0) {
+    row_active_[static_cast<std::size_t>(first)] = true;
+    active_rows_.push_back(first);
+  }
+  if (active_rows_.empty()) {
+    for (int k = 0; k < pairs; ++k)
+      report.met &= !broken(k);
+    return;
+  }
+  commandTaskVelocity(m, dt);  // task_velocity_ holds A^-1 of it after eq. 2
+  const double alpha = options_.null_space_step;
+  for (int c : solve_columns_.packed)
+    null_space_velocity_[c] = -alpha * active_weight_[c] * gradient_[c];
+  buildTaskBlocks();
+  // Rows taken once stay for this step (as saturation in the null space fixes coordinates): at
+  // most one round per pair.
+  SaturatedSolveResult result;
+  for (int round = 0; round < pairs; ++round) {
+    const int k = static_cast<int>(active_rows_.size());
+    for (int c : solve_columns_.packed) {
+      double* column = constrained_jacobian_.col(c).data();
+      for (int i = 0; i < k; ++i)
+        column[i] = constraint.gradient(active_rows_[static_cast<std::size_t>(i)])[c];
+      std::copy(jacobian_.col(c).data(), jacobian_.col(c).data() + m, column + k);
+    }
+    for (int i = 0; i < k; ++i) {
+      const int row = active_rows_[static_cast<std::size_t>(i)];
+      // The held-out coordinates' motion changes the distance too: the rest must make up for it.
+      double held = 0.0;
+      for (int c : held_columns_)
+        held += constraint.gradient(row)[c] * held_velocity_[c];
+      constrained_velocity_[i] = constraint.bound(row) - held;
+      // Two pairs along one direction give dependent rows: a trace of regularisation keeps
+      // their Gram matrix invertible.
+      constrained_regularization_[i] = 1e-12;
+    }
+    constrained_velocity_.segment(k, m) = task_velocity_.head(m);
+    // The task rows turn soft against the constraints (damped least squares with lambda^2 in the
+    // null space of the active rows): a task pushing a pair together slides along the constraint
+    // instead of breaking it, which hard rows of a task dependent on it would do.
+    constrained_regularization_.segment(k, m) =
+        regularization_.head(m).array() + constrainedTaskDamping();
+    // Each active row its own block, in the order taken: the first ones stay exact where two
+    // rows (two shapes of one body near one obstacle) ask for nearly the same direction.
+    constrained_row_ends_.clear();
+    for (int i = 1; i <= k; ++i)
+      constrained_row_ends_.push_back(i);
+    for (int end : task_row_ends_)
+      constrained_row_ends_.push_back(k + end);
+    SaturatedSolveProblem problem;
+    problem.rows = k + m;
+    problem.jacobian = constrained_jacobian_.data();
+    problem.stride = constrained_jacobian_.outerStride();
+    problem.columns = solve_columns_.packed.data();
+    problem.num_columns = static_cast<int>(solve_columns_.packed.size());
+    problem.weights = solve_columns_.weight.data();
+    problem.regularization = constrained_regularization_.data();
+    problem.task_velocity = constrained_velocity_.data();
+    problem.null_space_velocity = null_space_velocity_.data();
+    problem.lower = bounds_.lower().data();
+    problem.upper = bounds_.upper().data();
+    problem.task_row_ends = constrained_row_ends_.data();
+    problem.num_tasks = static_cast<int>(constrained_row_ends_.size());
+    problem.rank_loss_damping = options_.max_damping;
+    result = constrained_.solve(problem, qdot_.data());
+    // One row at a time: a row the last solve already keeps is not held at its bound.
+    const int next = mostBroken();
+    if (next < 0) break;
+    row_active_[static_cast<std::size_t>(next)] = true;
+    active_rows_.push_back(next);
+  }
+  const int k = static_cast<int>(active_rows_.size());
+  report.active = k;
+  for (int i = 0; i < k; ++i)
+    report.scale = std::min(report.scale, constrained_.taskScale(i));
+  for (int k = 0; k < pairs; ++k)
+    report.met &= !broken(k);
+  status.saturation.clear();
+  status.velocity_clamped = status.position_clamped = false;
+  reportSaturation(constrained_, result, k, m, dt, q, status, true);
 }
 
 double Solver::achievedFraction(int b, int m) const {

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "support/allocation_counter.hpp"
+#include "support/arm_collision.hpp"
 #include "support/arm_model.hpp"
 #include "wbik/collision/collision_loading.hpp"
 #include "wbik/collision_cost.hpp"
@@ -25,24 +26,7 @@ namespace {
 using wbik::collision::CollisionModel;
 using wbik::collision::Shape;
 
-// Capsules along each 0.25 m link of the arm (a capsule's axis is its z: turned onto x), a box on
-// the tip, and two obstacles.
-CollisionModel armCollision(const wbik::Model& model, int links) {
-  CollisionModel c(model);
-  Eigen::Isometry3d along_x = Eigen::Isometry3d::Identity();
-  along_x.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  along_x.translation() << 0.125, 0.0, 0.0;
-  for (int i = 0; i < links; ++i)
-    c.addShape("capsule" + std::to_string(i), "link" + std::to_string(i), Shape::capsule(0.04, 0.2),
-               along_x);
-  c.addShape("tip_box", "tip", Shape::box({0.06, 0.05, 0.04}));
-  c.addShape("tip_cylinder", "tip", Shape::cylinder(0.02, 0.08),
-             Eigen::Isometry3d(Eigen::Translation3d(0.05, 0, 0)));
-  c.addObstacle("ball", Shape::sphere(0.1), Eigen::Isometry3d(Eigen::Translation3d(0.5, 0.3, 0.1)));
-  c.addObstacle("table", Shape::box({1.0, 1.0, 0.05}),
-                Eigen::Isometry3d(Eigen::Translation3d(0.4, 0.0, -0.3)));
-  return c;
-}
+using wbik_test::armCollision;
 
 TEST(CollisionModel, PairsLeaveOutAdjacentLinksAndExclusions) {
   const wbik::Model model = wbik_test::makeArm(6);

@@ -1,16 +1,16 @@
-// unitree_h1 (shared/urdf, primitives only) reaching random hand targets for 20 000 steps, with
-// the joint-limit cost alone and with the collision cost beside it. The hands track in both runs
-// (the joint limits inside the solve scale a hand whose arm is at a limit and let it slide along
-// the limit, instead of stopping both). With the tasks strictly first, a cost in the null space
-// cannot stop a collision the hand paths demand: the run reaches its own non-excluded pairs in
-// both runs (docs/collision.md gives the counts). Zero penetrations need hard distance
-// constraints, which are not done yet; this run is the scenario they must clear.
+// unitree_h1 (shared/urdf, primitives only) reaching random hand targets for 20 000 steps: with
+// the joint-limit cost alone, with the collision cost beside it, and with the hard distance
+// constraints. The hands track in all three runs. With the tasks strictly first, a cost in the
+// null space cannot stop a collision the hand paths demand: the first two runs reach their own
+// non-excluded pairs (docs/collision.md gives the counts). The distance constraints, held above
+// the tasks, keep every pair apart in all 20 000 steps.
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <random>
 
 #include "wbik/collision/collision_loading.hpp"
+#include "wbik/collision_constraint.hpp"
 #include "wbik/collision_cost.hpp"
 #include "wbik/joint_limit_cost.hpp"
 #include "wbik/kinematics.hpp"
@@ -26,10 +26,11 @@ namespace {
 struct RunResult {
   int penetrating_steps = 0;
   double deepest = 0.0;         // most negative distance
+  double closest = 1e9;         // least distance over every step
   double tracking_error = 0.0;  // mean over the last step of each target
 };
 
-TEST(CollisionH1, HandsTrackWithTheCollisionCostAndTheSelfPenetrationsAreCounted) {
+TEST(CollisionH1, HandsTrackAndTheDistanceConstraintsKeepEveryPairApart) {
   const std::string path = std::string(WBIK_SHARED_URDF_DIR) + "/unitree_h1.urdf";
   if (!std::ifstream(path)) GTEST_SKIP() << path << " not found";
   wbik::ModelBuilder builder(wbik::parseUrdfFile(path));
@@ -59,11 +60,12 @@ TEST(CollisionH1, HandsTrackWithTheCollisionCostAndTheSelfPenetrationsAreCounted
   wbik::WeightedCostSum with_collision(model);
   with_collision.add(limits, 1.0).add(collision, 1000.0);
 
-  auto run = [&](const wbik::Cost& cost) {
+  auto run = [&](const wbik::Cost& cost, wbik::CollisionConstraint* constraint) {
     wbik::TaskSet tasks;
     auto& left_task = tasks.add<wbik::PositionTask>(model, "left_hand");
     auto& right_task = tasks.add<wbik::PositionTask>(model, "right_hand");
     wbik::Solver solver(model, tasks, &cost);
+    solver.setCollisionConstraint(constraint);
     Eigen::VectorXd q = model.zeroPoints();
     RunResult result;
     wbik::forwardKinematics(model, data, q);
@@ -81,6 +83,7 @@ TEST(CollisionH1, HandsTrackWithTheCollisionCostAndTheSelfPenetrationsAreCounted
         const double d = wbik::collision::closestPair(shapes, data.frame_pose).result.distance;
         result.penetrating_steps += d < 0.0;
         result.deepest = std::min(result.deepest, d);
+        result.closest = std::min(result.closest, d);
       }
       result.tracking_error +=
           (wbik::framePoint(data, left, Eigen::Vector3d::Zero()) - to_l).norm() +
@@ -91,8 +94,13 @@ TEST(CollisionH1, HandsTrackWithTheCollisionCostAndTheSelfPenetrationsAreCounted
     result.tracking_error /= 2.0 * static_cast<double>(targets.size());
     return result;
   };
-  const RunResult without = run(limits);
-  const RunResult with = run(with_collision);
+  const RunResult without = run(limits, nullptr);
+  const RunResult with = run(with_collision, nullptr);
+  wbik::CollisionConstraintOptions options;
+  options.safety_distance = 0.01;
+  options.influence_distance = 0.05;
+  wbik::CollisionConstraint constraint(model, shapes, options);
+  const RunResult held = run(limits, &constraint);
   std::printf(
       "penetrating steps of 20000: %d without the collision cost (deepest %.4f m), %d with "
       "it (deepest %.4f m); mean final hand error %.4f m / %.4f m\n",
@@ -101,9 +109,16 @@ TEST(CollisionH1, HandsTrackWithTheCollisionCostAndTheSelfPenetrationsAreCounted
   // Measured 0.077 m and 0.048 m (0.36 m when one scale held both hands back at a limit).
   EXPECT_LT(without.tracking_error, 0.1);
   EXPECT_LT(with.tracking_error, 0.1);
-  // The scenario does reach its own pairs: the hard constraints will have something to clear.
+  std::printf(
+      "with the distance constraints: %d penetrating steps, closest %.4f m, mean final hand "
+      "error %.4f m\n",
+      held.penetrating_steps, held.closest, held.tracking_error);
+  // Without the constraints the runs reach their own pairs; with them, not once in 20 000 steps.
   EXPECT_GT(without.penetrating_steps, 100);
   EXPECT_GT(with.penetrating_steps, 0);
+  EXPECT_EQ(held.penetrating_steps, 0);
+  EXPECT_GT(held.closest, 0.0);
+  EXPECT_LT(held.tracking_error, 0.1);
 }
 
 }  // namespace

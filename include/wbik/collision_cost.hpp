@@ -43,11 +43,6 @@ class CollisionCost : public Cost {
   bool framesRead(std::vector<int>& frames) const override;
 
  private:
-  /// g += scale * n^T J(p), J the translational Jacobian of the world point p fixed to `frame`.
-  static void addDistanceGradient(const Model& model, const Data& data, int frame,
-                                  const Eigen::Vector3d& p, const Eigen::Vector3d& n, double scale,
-                                  Eigen::Ref<Eigen::VectorXd> g);
-
   collision::CollisionModel collision_;
   double safety_, weight_;
   std::vector<int> frames_;

@@ -23,12 +23,15 @@
 #include "wbik/errors.hpp"
 #include "wbik/kinematics.hpp"
 #include "wbik/model.hpp"
+#include "wbik/solver/distance_report.hpp"
 #include "wbik/solver/joint_velocity_bounds.hpp"
 #include "wbik/solver/saturated_solve.hpp"
 #include "wbik/solver/saturation_report.hpp"
 #include "wbik/task_set.hpp"
 
 namespace wbik {
+
+class CollisionConstraint;
 
 struct SolverOptions {
   /// Fraction of the task error removed per step (1 = all of it to first order): the task-space
@@ -91,6 +94,8 @@ struct SolverStatus {
   bool position_clamped = false;
   /// The task scale, the saturated coordinates and the limit that holds each (step() only).
   SaturationReport saturation;
+  /// The hard distance constraints, when the solver has them (Solver::setCollisionConstraint).
+  DistanceReport distances;
   bool ok() const { return code == StepCode::Ok; }
 };
 
@@ -129,6 +134,14 @@ class Solver {
   /// weights) unless there are nv entries in [kMinInverseWeight, kMaxInverseWeight].
   void setInverseWeights(const Eigen::Ref<const Eigen::VectorXd>& inverse_weights);
   const Eigen::VectorXd& inverseWeights() const { return inverse_weight_; }
+
+  /// Hard distance constraints (collision_constraint.hpp) that step() keeps above every task:
+  /// a task that would bring a pair closer than the constraint allows is scaled down or slides
+  /// along it, and status.distances says so. Null removes them. Between steps (it allocates);
+  /// the constraint must outlive the solver or be removed first, and be built for the solver's
+  /// model (ModelError otherwise). It adds its frames to kinematicSubset(). solve() ignores it.
+  void setCollisionConstraint(CollisionConstraint* constraint);
+  const CollisionConstraint* collisionConstraint() const { return constraint_; }
 
   /// One closed-loop step at 1/dt: forward kinematics at q, task errors, intervals, the joint
   /// velocity (eq. 2) inside the joint limits (saturating coordinates and scaling the task when
@@ -223,6 +236,28 @@ class Solver {
   // alone), and the report of what is held where.
   void saturate(int m, double dt, const double* q, SolverStatus& status);
 
+  // The blocks of rows of the active tasks, in the task set's order, into task_row_ends_.
+  void buildTaskBlocks();
+
+  // The saturation report of a saturated solve whose blocks [first_block, ...) are the tasks;
+  // `soft`: the task rows were damped, so that reaching s = 1 does not mean the task was met.
+  void reportSaturation(const SaturatedSolve& solve, const SaturatedSolveResult& result,
+                        int first_block, int m, double dt, const double* q, SolverStatus& status,
+                        bool soft);
+
+  // lambda^2 on the task rows of a solve with active distance constraints: max_damping, and
+  // 1e-8 where that is 0 (the constraints' own rows get 1e-12).
+  double constrainedTaskDamping() const { return std::max(options_.max_damping, 1e-8); }
+
+  // The distance constraints' rows (there are `pairs`) against qdot_: a row the velocity breaks
+  // is held at its bound above every task, and the saturated solve runs again with it, until no
+  // row is broken (collision_constraint.hpp, docs/collision.md). Fills status.distances.
+  void enforceDistances(int m, int pairs, double dt, const double* q, SolverStatus& status);
+
+  // Which coordinates and frames step() must update: those of the tasks, the cost and the
+  // distance constraints.
+  KinematicSubset currentSubset();
+
   // x_b^T J_b qdot / |x_b|^2 over the rows of task block b, clamped to [0, 1].
   double achievedFraction(int b, int m) const;
 
@@ -272,6 +307,13 @@ class Solver {
   int saved_power_rows_ = 0;            // entries of it to restore; 0: nothing changed
   Eigen::VectorXd weighted_task_gradient_;
   Eigen::VectorXd gradient_, qdot_, previous_qdot_, null_space_velocity_, held_velocity_;
+  // The distance constraints: their active rows above the task rows, for the saturated solve.
+  CollisionConstraint* constraint_ = nullptr;
+  SaturatedSolve constrained_;
+  Eigen::MatrixXd constrained_jacobian_;
+  Eigen::VectorXd constrained_velocity_, constrained_regularization_;
+  std::vector<int> constrained_row_ends_, active_rows_;
+  std::vector<bool> row_active_;
 };
 
 }  // namespace wbik

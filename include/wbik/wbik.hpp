@@ -6,6 +6,7 @@
 #include "wbik/collision/pair_distance.hpp"
 #include "wbik/collision/pair_search.hpp"
 #include "wbik/collision/shape.hpp"
+#include "wbik/collision_constraint.hpp"
 #include "wbik/collision_cost.hpp"
 #include "wbik/configuration_space.hpp"
 #include "wbik/cost.hpp"
