@@ -167,8 +167,8 @@ class KdlPouringStep {
       : fk_(tree),
         jacobian_solver_(tree),
         J_bottle_(tree.getNrOfJoints()),
-        J_glass_(tree.getNrOfJoints()) {
-    const wbik::Model& model = w.model;
+        J_glass_(tree.getNrOfJoints()),
+        limits_(w.model, robot, heldOut(w)) {
     pouring::Scenario& scenario = w.scenario;
     const int n = robot.numJoints();
     const wbik::SolverOptions& options = scenario.solver().options();
@@ -192,24 +192,11 @@ class KdlPouringStep {
     cone_max_step_ = scenario.cone()->maxStep();
     cone_command_ = glass_reference_;
 
-    // W^-1 with the held-out coordinates at zero, eq. 4's zero points and spans, the limits.
-    Eigen::VectorXd held(model.nv()), bounded(model.nv());
-    for (int i = 0; i < model.nv(); ++i) {
-      held[i] = scenario.solver().heldOut(i) ? 1.0 : 0.0;
-      bounded[i] = model.bounded()[static_cast<std::size_t>(i)] ? 1.0 : 0.0;
-    }
+    // W^-1 with the held-out coordinates at zero (eq. 4's zero points, spans and the limits are
+    // in limits_).
     inverse_weight_ = robot.toKdlOrder(scenario.solver().inverseWeights());
-    held_ = robot.toKdlOrder(held);
     for (int k = 0; k < n; ++k)
-      if (held_[k] != 0.0) inverse_weight_[k] = 0.0;
-    zero_ = robot.toKdlOrder(model.zeroPoints());
-    lower_ = robot.toKdlOrder(model.lowerLimits());
-    upper_ = robot.toKdlOrder(model.upperLimits());
-    velocity_limit_ = robot.toKdlOrder(model.velocityLimits());
-    cost_weight_ = robot.toKdlOrder(bounded);
-    upper_span_ = upper_ - zero_;
-    lower_span_ = zero_ - lower_;
-    bounded_ = cost_weight_;
+      if (limits_.held[k] != 0.0) inverse_weight_[k] = 0.0;
 
     J_.setZero(kRows, n);
     JW_.setZero(kRows, n);
@@ -251,11 +238,7 @@ class KdlPouringStep {
     J_.row(6).noalias() = aux_y.transpose() * Jw_glass;
 
     // Eq. 4: the joint-limit gradient, with the limit on each joint's side.
-    const Eigen::Map<const Eigen::VectorXd> q_now(q.data.data(), q.rows());
-    for (Eigen::Index k = 0; k < q_now.size(); ++k) {
-      const double span = q_now[k] >= zero_[k] ? upper_span_[k] : lower_span_[k];
-      gradient_[k] = span > 0.0 ? cost_weight_[k] * (q_now[k] - zero_[k]) / (span * span) : 0.0;
-    }
+    limits_.gradient(q.data, gradient_);
 
     factorize();
 
@@ -318,17 +301,7 @@ class KdlPouringStep {
     qdot_ -= alpha_ * weighted_gradient_;
 
     // Velocity limits scale the whole step, position limits clip each bounded joint.
-    double scale = 1.0;
-    for (Eigen::Index k = 0; k < qdot_.size(); ++k)
-      if (std::abs(qdot_[k]) > velocity_limit_[k])
-        scale = std::min(scale, velocity_limit_[k] / std::abs(qdot_[k]));
-    if (clamp_velocity_ && scale < 1.0) qdot_ *= scale;
-    for (Eigen::Index k = 0; k < qdot_.size(); ++k) {
-      double qk = q_now[k] + dt * qdot_[k];
-      if (clamp_position_ && bounded_[k] != 0.0 && held_[k] == 0.0)
-        qk = std::clamp(qk, lower_[k], upper_[k]);
-      q(static_cast<unsigned>(k)) = qk;
-    }
+    limits_.integrate(qdot_, dt, q, clamp_velocity_, clamp_position_);
   }
 
   const Eigen::VectorXd& jointVelocity() const { return qdot_; }
@@ -349,26 +322,14 @@ class KdlPouringStep {
     RowMatrix A;
     A.noalias() = JW_ * J_.transpose();
     A(4, 4) += max_softness_ * std::max(A(4, 4), 1e-12 * std::max(1.0, A.diagonal().maxCoeff()));
-    double lambda_min = 0.0;
-    llt_.compute(A);
-    if (llt_.info() == Eigen::Success) {
-      for (int k = 0; k < 3; ++k) {
-        power_vector_ = llt_.solve(power_vector_);
-        power_vector_.normalize();
-      }
-      lambda_min = std::max(0.0, power_vector_.dot(A * power_vector_));
-    }
-    const double s = std::sqrt(lambda_min);
-    double damping = 0.0;
-    if (s < singular_threshold_) {
-      const double r = s / singular_threshold_;
-      damping = (1.0 - r * r) * max_damping_;
-    }
-    if (damping > 0.0) llt_.compute(A + damping * RowMatrix::Identity());
-    while (llt_.info() != Eigen::Success) {
-      damping = std::max(2.0 * damping, 1e-12 + max_damping_);
-      llt_.compute(A + damping * RowMatrix::Identity());
-    }
+    dampedFactorization(A, singular_threshold_, max_damping_, power_vector_, llt_);
+  }
+
+  static Eigen::VectorXd heldOut(WbikPouring& w) {
+    Eigen::VectorXd held(w.model.nv());
+    for (int i = 0; i < w.model.nv(); ++i)
+      held[i] = w.scenario.solver().heldOut(i) ? 1.0 : 0.0;
+    return held;
   }
 
   KDL::TreeFkSolverPos_recursive fk_;
@@ -383,8 +344,8 @@ class KdlPouringStep {
   double phi_reference_ = 0.0;
   double box_step_ = 0.0, cone_angle_ = 0.0, cone_step_ = 0.0;
   double box_band_ = 0.0, cone_band_ = 0.0, box_max_step_ = 0.0, cone_max_step_ = 0.0;
-  Eigen::VectorXd inverse_weight_, held_, zero_, lower_, upper_, velocity_limit_, cost_weight_;
-  Eigen::VectorXd upper_span_, lower_span_, bounded_;
+  KdlJointLimits limits_;
+  Eigen::VectorXd inverse_weight_;
 
   Rows J_, JW_;
   Eigen::LLT<RowMatrix> llt_;

@@ -96,6 +96,7 @@ void registerKinematicsBenchmarks();
 void registerPouringBenchmarks();
 void registerSaturatedBenchmarks();
 void registerScalingBenchmarks();
+void registerStep12DBenchmarks();
 void registerCollisionBenchmarks();
 void registerIntervalBenchmarks();
 

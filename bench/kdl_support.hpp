@@ -7,14 +7,21 @@
 // planar or mimic joints are compared (KDL knows none of them), which asimo21 satisfies.
 
 #include <urdf_parser/urdf_parser.h>
+#include <kdl/chain.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/frames.hpp>
 #include <kdl/jacobian.hpp>
 #include <kdl/jntarray.hpp>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
@@ -108,6 +115,148 @@ struct KdlRobot {
     for (int k = 0; k < numJoints(); ++k)
       J.col(dof_of_joint[static_cast<std::size_t>(k)]) = J_kdl.data.col(k);
   }
+};
+
+/// What the hand-written steps need of the joint limits, in KDL's joint order: eq. 4's gradient
+/// (as wbik::JointLimitCost computes it), the speed limits and the position limits.
+struct KdlJointLimits {
+  Eigen::VectorXd zero, lower, upper, upper_span, lower_span, velocity_limit, bounded, held;
+
+  /// `held`: per wbik coordinate, 1 for the coordinates the solver holds out (no position clamp).
+  KdlJointLimits(const wbik::Model& model, const KdlRobot& robot, const Eigen::VectorXd& held_out)
+      : zero(robot.toKdlOrder(model.zeroPoints())),
+        lower(robot.toKdlOrder(model.lowerLimits())),
+        upper(robot.toKdlOrder(model.upperLimits())),
+        velocity_limit(robot.toKdlOrder(model.velocityLimits())),
+        held(robot.toKdlOrder(held_out)) {
+    Eigen::VectorXd is_bounded(model.nv());
+    for (int i = 0; i < model.nv(); ++i)
+      is_bounded[i] = model.bounded()[static_cast<std::size_t>(i)] ? 1.0 : 0.0;
+    bounded = robot.toKdlOrder(is_bounded);
+    upper_span = upper - zero;
+    lower_span = zero - lower;
+  }
+
+  /// Eq. 4: dH/dq_k = (q_k - q0_k) / span^2, with the limit on each joint's side (0 unbounded).
+  void gradient(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::VectorXd& g) const {
+    for (Eigen::Index k = 0; k < q.size(); ++k) {
+      const double span = q[k] >= zero[k] ? upper_span[k] : lower_span[k];
+      g[k] = span > 0.0 ? bounded[k] * (q[k] - zero[k]) / (span * span) : 0.0;
+    }
+  }
+
+  /// q += dt qdot in place: the speed limits scale the whole of qdot (changed in place), the
+  /// position limits clip each bounded joint that is not held out.
+  void integrate(Eigen::VectorXd& qdot, double dt, KDL::JntArray& q, bool clamp_velocity = true,
+                 bool clamp_position = true) const {
+    double scale = 1.0;
+    for (Eigen::Index k = 0; k < qdot.size(); ++k)
+      if (std::abs(qdot[k]) > velocity_limit[k])
+        scale = std::min(scale, velocity_limit[k] / std::abs(qdot[k]));
+    if (clamp_velocity && scale < 1.0) qdot *= scale;
+    for (Eigen::Index k = 0; k < qdot.size(); ++k) {
+      const unsigned u = static_cast<unsigned>(k);
+      double qk = q(u) + dt * qdot[k];
+      if (clamp_position && bounded[k] != 0.0 && held[k] == 0.0)
+        qk = std::clamp(qk, lower[k], upper[k]);
+      q(u) = qk;
+    }
+  }
+};
+
+/// Factorises A = J W^-1 J^T with Eigen's LLT, adding the damping wbik's solver adds when the
+/// smallest singular value s of J W^-1/2 is below `threshold`: lambda^2 = (1 - (s/t)^2) *
+/// max_damping, s from three inverse iterations warm-started from `power_vector` (carried from
+/// step to step, as in the solver), more damping while A does not factorise. Returns lambda^2.
+template <int Rows>
+double dampedFactorization(const Eigen::Matrix<double, Rows, Rows>& A, double threshold,
+                           double max_damping, Eigen::Matrix<double, Rows, 1>& power_vector,
+                           Eigen::LLT<Eigen::Matrix<double, Rows, Rows>>& llt) {
+  using Matrix = Eigen::Matrix<double, Rows, Rows>;
+  double lambda_min = 0.0;
+  llt.compute(A);
+  if (llt.info() == Eigen::Success) {
+    for (int k = 0; k < 3; ++k) {
+      power_vector = llt.solve(power_vector);
+      power_vector.normalize();
+    }
+    lambda_min = std::max(0.0, power_vector.dot(A * power_vector));
+  }
+  const double s = std::sqrt(lambda_min);
+  double damping = 0.0;
+  if (s < threshold) {
+    const double r = s / threshold;
+    damping = (1.0 - r * r) * max_damping;
+  }
+  if (damping > 0.0) llt.compute(A + damping * Matrix::Identity());
+  while (llt.info() != Eigen::Success) {
+    damping = std::max(2.0 * damping, 1e-12 + max_damping);
+    llt.compute(A + damping * Matrix::Identity());
+  }
+  return damping;
+}
+
+/// One tip's chain from the tree's root (KDL::Tree::getChain) with its position and Jacobian
+/// solvers, fed from a joint array in the tree's order: the chain's joints are gathered by their
+/// tree numbers, and its Jacobian columns go back to the tree's columns. Not copyable: the
+/// solvers refer to the chain.
+class KdlTipChain {
+ public:
+  KdlTipChain(const KDL::Tree& tree, const std::string& tip)
+      : chain_(chainTo(tree, tip)),
+        fk_(chain_),
+        jacobian_solver_(chain_),
+        q_(chain_.getNrOfJoints()),
+        jacobian_(chain_.getNrOfJoints()) {
+    for (unsigned s = 0; s < chain_.getNrOfSegments(); ++s) {
+      const KDL::Segment& segment = chain_.getSegment(s);
+      if (segment.getJoint().getType() == KDL::Joint::Fixed) continue;
+      const auto found = tree.getSegment(segment.getName());
+      if (found == tree.getSegments().end()) fail("segment " + segment.getName() + " not in tree");
+      tree_joint_.push_back(GetTreeElementQNr(found->second));
+    }
+    if (tree_joint_.size() != chain_.getNrOfJoints()) fail("the chain to " + tip + " is broken");
+  }
+  KdlTipChain(const KdlTipChain&) = delete;
+  KdlTipChain& operator=(const KdlTipChain&) = delete;
+
+  /// The tip's pose and its 6 x n_chain Jacobian (reference point at the tip, world axes) at
+  /// the tree-ordered q.
+  void update(const KDL::JntArray& q) {
+    for (std::size_t k = 0; k < tree_joint_.size(); ++k)
+      q_(static_cast<unsigned>(k)) = q(tree_joint_[k]);
+    fk_.JntToCart(q_, pose_);
+    jacobian_solver_.JntToJac(q_, jacobian_);
+  }
+  const KDL::Frame& pose() const { return pose_; }
+  const KDL::Jacobian& jacobian() const { return jacobian_; }
+  /// The tree's joint numbers of the chain's joints, root first.
+  const std::vector<unsigned>& treeJoints() const { return tree_joint_; }
+
+  /// The Jacobian's columns into the tree's columns of the 6 rows `J` (linear rows, then angular);
+  /// columns of joints off the chain are left as they are.
+  template <typename Derived>
+  void scatterJacobian(Eigen::MatrixBase<Derived>&& J) const {
+    for (std::size_t k = 0; k < tree_joint_.size(); ++k)
+      J.col(static_cast<Eigen::Index>(tree_joint_[k])) =
+          jacobian_.data.col(static_cast<Eigen::Index>(k));
+  }
+
+ private:
+  static KDL::Chain chainTo(const KDL::Tree& tree, const std::string& tip) {
+    KDL::Chain chain;
+    if (!tree.getChain(tree.getRootSegment()->first, tip, chain))
+      fail("KDL has no chain from the root to " + tip);
+    return chain;
+  }
+
+  KDL::Chain chain_;
+  KDL::ChainFkSolverPos_recursive fk_;
+  KDL::ChainJntToJacSolver jacobian_solver_;
+  std::vector<unsigned> tree_joint_;
+  KDL::JntArray q_;
+  KDL::Frame pose_;
+  KDL::Jacobian jacobian_;
 };
 
 inline Eigen::Isometry3d toEigen(const KDL::Frame& frame) {

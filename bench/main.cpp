@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   wbik_bench::registerPouringBenchmarks();
   wbik_bench::registerSaturatedBenchmarks();
   wbik_bench::registerScalingBenchmarks();
+  wbik_bench::registerStep12DBenchmarks();
   wbik_bench::registerCollisionBenchmarks();
   wbik_bench::registerIntervalBenchmarks();
   benchmark::RunSpecifiedBenchmarks();
