@@ -97,6 +97,7 @@ void registerPouringBenchmarks();
 void registerSaturatedBenchmarks();
 void registerConstrainedBenchmarks();
 void registerScalingBenchmarks();
+void registerStep12DBenchmarks();
 void registerCollisionBenchmarks();
 void registerIntervalBenchmarks();
 
