@@ -1,5 +1,6 @@
 // libFuzzer harness of the solver API: the input drives a random model, random tasks, intervals,
-// options, held-out coordinates and weights, then a random sequence of steps, solves, setter and
+// options, held-out coordinates, weights and distance constraints (spheres and capsules on random
+// frames, a moving obstacle), then a random sequence of steps, solves, setter and
 // kinematics calls with random values, hostile ones included (NaN, infinities, 1e-310, DBL_MAX,
 // wrong sizes, foreign objects). Set-up calls may throw the library's documented exceptions;
 // step() and solve() must not throw, and every step must keep the transaction invariant: Ok with
@@ -20,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "wbik/collision_constraint.hpp"
 #include "wbik/errors.hpp"
 #include "wbik/intervals/box_interval.hpp"
 #include "wbik/intervals/cone_interval.hpp"
@@ -233,6 +235,13 @@ void checkedStep(wbik::Solver& solver, const wbik::Model& model, wbik::Data& dat
     return;
   }
   if (!q.allFinite()) finding("an ok step produced a non-finite q");
+  // A step that reports its distance rows met has met them.
+  if (const wbik::CollisionConstraint* c = solver.collisionConstraint();
+      c && status.distances.pairs > 0 && status.distances.met)
+    for (int k = 0; k < c->rows(); ++k)
+      if (c->gradient(k).dot(solver.jointVelocity()) <
+          c->bound(k) - 1e-6 * (1.0 + std::abs(c->bound(k))))
+        finding("an ok step reported its distance rows met and broke one");
   if (!solver.options().clamp_position) return;
   for (int i = 0; i < model.nv(); ++i) {
     if (!model.velocityBounded(i) || solver.heldOut(i)) continue;
@@ -280,6 +289,37 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
   } catch (const std::invalid_argument&) {
     return 0;
   }
+  // Distance constraints on some steps: shapes on random frames and one obstacle.
+  std::unique_ptr<wbik::CollisionConstraint> constraint;
+  int obstacle = -1;
+  if (in.ConsumeBool()) {
+    try {
+      wbik::collision::CollisionModel shapes(*model);
+      const std::vector<std::string> frames = model->frameNames();
+      const int count = in.ConsumeIntegralInRange(1, 4);
+      for (int k = 0; k < count; ++k) {
+        const std::string& frame =
+            frames[in.ConsumeIntegralInRange<std::size_t>(0, frames.size() - 1)];
+        const double r = std::abs(anyDouble(in, 0.0, 0.2));
+        shapes.addShape("s" + std::to_string(k), frame,
+                        in.ConsumeBool()
+                            ? wbik::collision::Shape::sphere(r)
+                            : wbik::collision::Shape::capsule(r, std::abs(anyDouble(in, 0.0, 0.3))),
+                        Eigen::Isometry3d(Eigen::Translation3d(anyVector3(in))));
+      }
+      obstacle = shapes.addObstacle("ball", wbik::collision::Shape::sphere(0.1),
+                                    Eigen::Isometry3d(Eigen::Translation3d(anyVector3(in))));
+      wbik::CollisionConstraintOptions o;
+      o.safety_distance = anyDouble(in, 0.0, 0.05);
+      o.influence_distance = anyDouble(in, 0.0, 0.2);
+      o.approach_speed = anyDouble(in, 0.0, 2.0);
+      o.max_pairs = in.ConsumeIntegralInRange(-1, 6);
+      constraint = std::make_unique<wbik::CollisionConstraint>(*model, shapes, o);
+      solver->setCollisionConstraint(constraint.get());
+    } catch (const wbik::ModelError&) {
+    } catch (const std::invalid_argument&) {
+    }
+  }
   wbik::Data data(*model), foreign(*other);
   Eigen::VectorXd q = model->zeroPoints();
   for (int i = 0; i < model->nq(); ++i)
@@ -287,7 +327,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
   Eigen::VectorXd held = Eigen::VectorXd::Zero(nv);
 
   while (in.remaining_bytes() > 0) {
-    const int op = in.ConsumeIntegralInRange(0, 13);
+    const int op = in.ConsumeIntegralInRange(0, 14);
     try {
       switch (op) {
         case 0:
@@ -353,6 +393,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
         }
         case 12:
           (void)tasks.rowOffset(in.ConsumeIntegralInRange(-2, tasks.numTasks() + 2));
+          break;
+        case 13:  // the obstacle moves, hostile poses and velocities included
+          if (constraint) {
+            const int shape = in.ConsumeIntegralInRange(0, 7) == 0 ? 0 : obstacle;
+            constraint->setObstaclePose(shape,
+                                        Eigen::Isometry3d(Eigen::Translation3d(anyVector3(in))));
+            constraint->setObstacleVelocity(shape, anyVector3(in), anyVector3(in));
+          }
           break;
         default:  // a task added after the solver was built
           addTask(in, *model, tasks);

@@ -33,6 +33,20 @@ CollisionConstraint::CollisionConstraint(const Model& model, collision::Collisio
   results_.assign(capacity, collision::DistanceResult{});
   gradients_.setZero(model.nv(), o.max_pairs);
   bounds_.setZero(o.max_pairs);
+  linear_.assign(collision_.shapes().size(), Eigen::Vector3d::Zero());
+  angular_.assign(collision_.shapes().size(), Eigen::Vector3d::Zero());
+}
+
+bool CollisionConstraint::setObstacleVelocity(int shape, const Eigen::Vector3d& linear,
+                                              const Eigen::Vector3d& angular) {
+  const auto& shapes = collision_.shapes();
+  if (shape < 0 || shape >= static_cast<int>(shapes.size()) ||
+      shapes[static_cast<std::size_t>(shape)].frame >= 0 || !linear.allFinite() ||
+      !angular.allFinite())
+    return false;
+  linear_[static_cast<std::size_t>(shape)] = linear;
+  angular_[static_cast<std::size_t>(shape)] = angular;
+  return true;
 }
 
 bool CollisionConstraint::setObstaclePose(int shape, const Eigen::Isometry3d& pose) {
@@ -82,7 +96,17 @@ int CollisionConstraint::update(const Model& model, const Data& data, double dt)
     collision::addPointDistanceDerivative(model, data,
                                           shapes[static_cast<std::size_t>(pair.first)].frame,
                                           r.point_a, r.normal, -1.0, g);
-    bounds_[k] = velocityBound(r.distance, dt, options_);
+    // d = n . (p_b - p_a): an obstacle's own motion changes it by +-n . v(p).
+    double closing = 0.0;
+    for (const int shape : {pair.first, pair.second}) {
+      const collision::GeometryObject& g = shapes[static_cast<std::size_t>(shape)];
+      if (g.frame >= 0) continue;
+      const std::size_t u = static_cast<std::size_t>(shape);
+      const Eigen::Vector3d& p = shape == pair.second ? r.point_b : r.point_a;
+      const Eigen::Vector3d v = linear_[u] + angular_[u].cross(p - g.placement.translation());
+      closing += (shape == pair.second ? 1.0 : -1.0) * r.normal.dot(v);
+    }
+    bounds_[k] = velocityBound(r.distance, dt, options_) - closing;
     if (closest_row_ < 0 || r.distance < results_[static_cast<std::size_t>(closest_row_)].distance)
       closest_row_ = k;
   }

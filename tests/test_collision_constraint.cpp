@@ -373,6 +373,62 @@ TEST(CollisionConstraintSolver, HeldOutMotionTowardAnObstacleIsMadeUpFor) {
   EXPECT_GT(closest, 0.9 * o.safety_distance);
 }
 
+// The tip holds its place while a ball moves onto the arm at 0.2 m/s: told the ball's velocity,
+// the constraint keeps d_s; not told, the pair settles about v (d_i - d_s) / xi inside it.
+TEST(CollisionConstraintSolver, AMovingObstacleIsKeptAwayWhenItsVelocityIsGiven) {
+  const wbik::Model model = wbik_test::makeArm(6);
+  CollisionModel c(model);
+  for (int i = 0; i < 6; ++i)
+    c.addShape("link_ball" + std::to_string(i), "link" + std::to_string(i), Shape::sphere(0.05),
+               Eigen::Isometry3d(Eigen::Translation3d(0.125, 0, 0)));
+  const int ball = c.addObstacle("ball", Shape::sphere(0.1), Eigen::Isometry3d::Identity());
+  CollisionConstraintOptions o;
+  o.safety_distance = 0.02;
+  o.influence_distance = 0.1;
+  o.approach_speed = 0.2;  // rate 2.5 per second: 0.2 m/s unknown costs 0.08 m
+  auto run = [&](bool told) {
+    CollisionConstraint constraint(model, c, o);
+    wbik::TaskSet tasks;
+    auto& tip = tasks.add<wbik::PositionTask>(model, "tip");
+    wbik::Solver solver(model, tasks, nullptr);
+    solver.setCollisionConstraint(&constraint);
+    wbik::Data data(model);
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+    q[1] = 0.3;
+    wbik::forwardKinematics(model, data, q);
+    tip.setReference(wbik::framePoint(data, model.frameIndex("tip"), {0, 0, 0}));
+    // Down onto the middle of link 2 at 0.2 m/s.
+    const Eigen::Vector3d target = wbik::framePoint(data, model.frameIndex("link2"), {0.125, 0, 0});
+    const Eigen::Vector3d velocity(0, 0, -0.2);
+    double least = 1e9;
+    for (int k = 0; k < 300; ++k) {
+      const Eigen::Vector3d at = target + Eigen::Vector3d(0, 0, 0.4) + 0.01 * k * velocity;
+      EXPECT_TRUE(constraint.setObstaclePose(ball, Eigen::Isometry3d(Eigen::Translation3d(at))));
+      if (told) {
+        EXPECT_TRUE(constraint.setObstacleVelocity(ball, velocity));
+      }
+      EXPECT_TRUE(solver.step(data, q, 0.01).ok());
+      for (int r = 0; r < constraint.rows(); ++r) {
+        // The bound less the ball's closing rate n . v (the ball is the pair's second shape).
+        const double closing = told ? constraint.result(r).normal.dot(velocity) : 0.0;
+        EXPECT_NEAR(constraint.bound(r),
+                    CollisionConstraint::velocityBound(constraint.distance(r), 0.01, o) - closing,
+                    1e-15);
+      }
+      wbik::forwardKinematics(model, data, q);
+      CollisionModel moved = c;
+      moved.setObstaclePose(ball, Eigen::Isometry3d(Eigen::Translation3d(at + 0.01 * velocity)));
+      least = std::min(least, closestDistance(moved, data));
+    }
+    return least;
+  };
+  EXPECT_LT(run(false), 0.5 * o.safety_distance);
+  EXPECT_GT(run(true), 0.9 * o.safety_distance);
+  CollisionConstraint constraint(model, c, o);
+  EXPECT_FALSE(constraint.setObstacleVelocity(0, Eigen::Vector3d::UnitX()));  // a robot shape
+  EXPECT_FALSE(constraint.setObstacleVelocity(ball, Eigen::Vector3d(NAN, 0, 0)));
+}
+
 TEST(CollisionConstraintSolver, AnObstacleFasterThanTheLimitsGivesFiniteReportedSteps) {
   const wbik::Model model = wbik_test::makeArm(6);
   CollisionModel c = wbik_test::armCollision(model, 6);

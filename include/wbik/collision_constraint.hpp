@@ -43,12 +43,20 @@ class CollisionConstraint {
   /// not an obstacle or `pose` is not finite.
   bool setObstaclePose(int shape, const Eigen::Isometry3d& pose);
 
+  /// The velocity of obstacle `shape` (world frame; `angular` about its pose's origin), until
+  /// changed: the rows then ask the robot to make up for the obstacle's own approach, which
+  /// otherwise brings a pair about v (d_i - d_s) / xi inside d_s. Zero by default. False, and
+  /// nothing changed, if `shape` is not an obstacle or the velocity is not finite.
+  bool setObstacleVelocity(int shape, const Eigen::Vector3d& linear,
+                           const Eigen::Vector3d& angular = Eigen::Vector3d::Zero());
+
   /// The damper's lower bound on d_dot for a pair at distance d and a step of dt: the rate
   /// xi / (d_i - d_s), at most 1 / dt so that one step cannot cross d_s, times -(d - d_s).
   static double velocityBound(double distance, double dt, const CollisionConstraintOptions& o);
 
   /// The rows at the forward kinematics in `data`: the pairs (at most max_pairs, the closest)
-  /// nearer than d_i, each with the gradient of its distance in q and its bound at step dt.
+  /// nearer than d_i, each with the gradient of its distance in q and its bound at step dt (less
+  /// the rate at which a moving obstacle closes in by itself).
   /// Returns how many. The solver calls it in every step; no allocation.
   int update(const Model& model, const Data& data, double dt);
 
@@ -59,7 +67,8 @@ class CollisionConstraint {
   const collision::DistanceResult& result(int k) const {
     return results_[static_cast<std::size_t>(k)];
   }
-  /// (dd/dq)^T of row k, nv entries: its constraint is gradient . q_dot >= bound(k).
+  /// (dd/dq)^T of row k, nv entries: its constraint is gradient . q_dot >= bound(k), the
+  /// damper's bound less the obstacles' own rate of approach.
   Eigen::Ref<const Eigen::VectorXd> gradient(int k) const { return gradients_.col(k); }
   double bound(int k) const { return bounds_[k]; }
   /// The row of the closest pair (-1 when no pair is within d_i).
@@ -79,6 +88,7 @@ class CollisionConstraint {
   std::vector<collision::DistanceResult> results_;
   Eigen::MatrixXd gradients_;  // nv x max_pairs: one contiguous column per row
   Eigen::VectorXd bounds_;
+  std::vector<Eigen::Vector3d> linear_, angular_;  // per shape: an obstacle's velocity
 };
 
 }  // namespace wbik

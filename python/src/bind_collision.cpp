@@ -385,6 +385,99 @@ void bindCollision(py::module_& m) {
                std::to_string(cost.collisionModel().pairs().size()) + " pairs)";
       });
 
+  // ---- hard distance constraints ----
+  py::class_<CollisionConstraintOptions>(m, "CollisionConstraintOptions")
+      .def(py::init<>())
+      .def_readwrite("safety_distance", &CollisionConstraintOptions::safety_distance,
+                     "d_s [m, >= 0]: the distance kept between every checked pair")
+      .def_readwrite("influence_distance", &CollisionConstraintOptions::influence_distance,
+                     "d_i [m, > d_s]: pairs closer than this are constrained")
+      .def_readwrite("approach_speed", &CollisionConstraintOptions::approach_speed,
+                     "xi [m/s, > 0]: the approach speed allowed at d_i")
+      .def_readwrite("max_pairs", &CollisionConstraintOptions::max_pairs,
+                     "the closest pairs constrained per step at most (fixed at set-up)");
+  py::class_<CollisionConstraint>(m, "CollisionConstraint")
+      .def(py::init<const Model&, CollisionModel, CollisionConstraintOptions>(), py::arg("model"),
+           py::arg("collision"), py::arg("options") = CollisionConstraintOptions{},
+           "The velocity damper d_dot >= -xi (d - d_s) / (d_i - d_s) for every pair closer than "
+           "d_i, held above every task by Solver.set_collision_constraint. The collision model is "
+           "copied. ValueError for bad options.")
+      .def_static("velocity_bound", &CollisionConstraint::velocityBound, py::arg("distance"),
+                  py::arg("dt"), py::arg("options"),
+                  "The damper's lower bound on d_dot for a pair at `distance`, step dt")
+      .def(
+          "update",
+          [](CollisionConstraint& c, const Model& model, const Data& data, double dt) {
+            if (c.modelId() != model.id())
+              throw py::value_error("the constraint was made for another model");
+            checkFrames(c.collisionModel(), data);
+            if (!(dt > 0.0) || !std::isfinite(dt))
+              throw py::value_error("dt must be a positive finite number");
+            return c.update(model, data, dt);
+          },
+          py::arg("model"), py::arg("data"), py::arg("dt"),
+          "The rows at data's forward kinematics (the solver calls this in every step); "
+          "returns how many.")
+      .def_property_readonly("rows", &CollisionConstraint::rows)
+      .def(
+          "pair",
+          [](const CollisionConstraint& c, int k) {
+            if (k < 0 || k >= c.rows()) throw py::index_error("row out of range");
+            return c.pair(k);
+          },
+          py::arg("row"), "The row's pair (an index into collision_model.pairs)")
+      .def(
+          "distance",
+          [](const CollisionConstraint& c, int k) {
+            if (k < 0 || k >= c.rows()) throw py::index_error("row out of range");
+            return c.distance(k);
+          },
+          py::arg("row"))
+      .def(
+          "gradient",
+          [](const CollisionConstraint& c, int k) {
+            if (k < 0 || k >= c.rows()) throw py::index_error("row out of range");
+            return Eigen::VectorXd(c.gradient(k));
+          },
+          py::arg("row"), "(dd/dq)^T of the row's pair, nv entries")
+      .def(
+          "bound",
+          [](const CollisionConstraint& c, int k) {
+            if (k < 0 || k >= c.rows()) throw py::index_error("row out of range");
+            return c.bound(k);
+          },
+          py::arg("row"), "the row's constraint is gradient . qdot >= bound")
+      .def_property_readonly("closest_row", &CollisionConstraint::closestRow,
+                             "-1 when no pair is within d_i")
+      .def_property_readonly("options", &CollisionConstraint::options,
+                             py::return_value_policy::copy)
+      .def_property_readonly("collision_model", &CollisionConstraint::collisionModel,
+                             py::return_value_policy::copy)
+      .def(
+          "set_obstacle_pose",
+          [](CollisionConstraint& c, const py::object& shape, const Eigen::Isometry3d& pose) {
+            return c.setObstaclePose(shapeArgument(c.collisionModel(), shape), pose);
+          },
+          py::arg("shape"), py::arg("pose"),
+          "Moves an obstacle (index or name) between steps; False if it is not an obstacle.")
+      .def(
+          "set_obstacle_velocity",
+          [](CollisionConstraint& c, const py::object& shape, const Eigen::Vector3d& linear,
+             const Eigen::Vector3d& angular) {
+            return c.setObstacleVelocity(shapeArgument(c.collisionModel(), shape), linear, angular);
+          },
+          py::arg("shape"), py::arg("linear"), py::arg("angular") = Eigen::Vector3d::Zero(),
+          "An obstacle's world velocity (angular about its origin), so that the rows make up for "
+          "its own approach; False if it is not an obstacle or not finite.")
+      .def("__repr__", [](const CollisionConstraint& c) {
+        const auto& o = c.options();
+        return "CollisionConstraint(safety_distance=" + doubleRepr(o.safety_distance) +
+               ", influence_distance=" + doubleRepr(o.influence_distance) +
+               ", approach_speed=" + doubleRepr(o.approach_speed) +
+               ", max_pairs=" + std::to_string(o.max_pairs) + ", " +
+               std::to_string(c.collisionModel().pairs().size()) + " pairs)";
+      });
+
   py::class_<PyWeightedCostSum, Cost>(m, "WeightedCostSum")
       .def(py::init<const Model&>(), py::arg("model"))
       .def(

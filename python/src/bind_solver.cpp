@@ -229,6 +229,22 @@ void bindSolver(py::module_& m) {
   m.def("to_string", static_cast<const char* (*)(StepCode)>(&toString), py::arg("code"),
         "What a StepCode means, in words.");
 
+  py::class_<DistanceReport>(m, "DistanceReport")
+      .def_readonly("pairs", &DistanceReport::pairs, "pairs within the influence distance")
+      .def_readonly("active", &DistanceReport::active, "rows held at their bound by the solve")
+      .def_readonly("closest_pair", &DistanceReport::closest_pair,
+                    "-1 when no pair was within the influence distance")
+      .def_readonly("closest_distance", &DistanceReport::closest_distance)
+      .def_readonly("met", &DistanceReport::met,
+                    "every row's bound holds for the returned velocity")
+      .def_readonly("scale", &DistanceReport::scale)
+      .def("__repr__", [](const DistanceReport& d) {
+        return "DistanceReport(pairs=" + std::to_string(d.pairs) +
+               ", active=" + std::to_string(d.active) +
+               ", closest_pair=" + std::to_string(d.closest_pair) +
+               ", closest_distance=" + doubleRepr(d.closest_distance) + ", met=" + boolRepr(d.met) +
+               ", scale=" + doubleRepr(d.scale) + ")";
+      });
   py::class_<SolverStatus>(m, "SolverStatus")
       .def(py::init<>())
       .def_readwrite("code", &SolverStatus::code)
@@ -239,6 +255,7 @@ void bindSolver(py::module_& m) {
       .def_readwrite("velocity_clamped", &SolverStatus::velocity_clamped)
       .def_readwrite("position_clamped", &SolverStatus::position_clamped)
       .def_readonly("saturation", &SolverStatus::saturation)
+      .def_readonly("distances", &SolverStatus::distances)
       .def("ok", &SolverStatus::ok)
       .def("__bool__", &SolverStatus::ok)
       .def("__repr__", &statusRepr);
@@ -277,6 +294,10 @@ void bindSolver(py::module_& m) {
           },
           py::arg("dof"))
       .def("set_inverse_weights", &Solver::setInverseWeights, py::arg("inverse_weights"))
+      .def("set_collision_constraint", &Solver::setCollisionConstraint, py::arg("constraint"),
+           py::keep_alive<1, 2>(),
+           "Hard distance constraints kept above every task in step() (None removes them). "
+           "ModelError for a constraint of another model. The solver keeps it alive.")
       .def_property_readonly("inverse_weights", &Solver::inverseWeights,
                              py::return_value_policy::copy)
       .def(

@@ -526,6 +526,80 @@ def test_collision_cost_keeps_the_chain_clear_in_a_solve():
     assert tip_error < 1e-4  # the task still holds: the clearance came from the null space
 
 
+def test_distance_constraints_keep_the_chain_clear_and_report():
+    """The ball of run_chain moves onto the chain with the joint-limit cost alone: the hard
+    distance constraints keep every link at d_s from it, the step reports what it held."""
+    model, c, ball = chain_model()
+    tasks = wbik.TaskSet()
+    tip = tasks.add_position_task(model, "tip", axes="xy")
+    q = np.array([0.5, -0.25, -0.25, -0.25, -0.25])
+    data = wbik.Data(model)
+    wbik.forward_kinematics(model, data, q)
+    tip.set_reference(data.frame_pose[model.frame_index("tip")][:2, 3])
+    mid = 0.5 * (data.frame_pose[model.frame_index("l2")][:3, 3] +
+                 data.frame_pose[model.frame_index("l3")][:3, 3])
+    normal = np.array([-mid[1], mid[0], 0.0]) / np.linalg.norm(mid[:2])
+    start, end = mid + 0.5 * normal, mid - 0.05 * normal
+    options = wbik.CollisionConstraintOptions()
+    options.safety_distance = 0.02
+    options.influence_distance = 0.08
+    options.approach_speed = 0.3
+    constraint = wbik.CollisionConstraint(model, c, options)
+    assert "max_pairs=8" in repr(constraint)
+    # The bound is the damper's formula, capped at one step.
+    rate = 0.3 / 0.06
+    assert wbik.CollisionConstraint.velocity_bound(0.05, 0.01, options) == pytest.approx(
+        -rate * 0.03, abs=1e-15)
+    assert wbik.CollisionConstraint.velocity_bound(0.05, 1.0, options) == pytest.approx(
+        -0.03, abs=1e-15)
+    solver = wbik.Solver(model, tasks, wbik.JointLimitCost(model))
+    solver.set_collision_constraint(constraint)
+    least, held = math.inf, 0
+    for k in range(600):
+        at = start + min(1.0, k / 480) * (end - start)
+        constraint.set_obstacle_pose("ball", pose(None, at))
+        # The ball closes in by itself: the rows must make up for its velocity too.
+        moving = (end - start) / 4.8 if k < 480 else np.zeros(3)
+        assert constraint.set_obstacle_velocity("ball", moving)
+        c.set_obstacle_pose(ball, pose(None, at))
+        status = solver.step(data, q, 0.01)
+        assert status
+        held += status.distances.active
+        if status.distances.pairs:
+            assert status.distances.closest_pair >= 0
+            assert status.distances.closest_distance < options.influence_distance
+        # Every row holds for the velocity the step returned.
+        for r in range(constraint.rows):
+            assert constraint.gradient(r) @ solver.joint_velocity >= \
+                constraint.bound(r) - 1e-6 * (1 + abs(constraint.bound(r)))
+        wbik.forward_kinematics(model, data, q)
+        least = min(least, min(r.distance for p, r in wc.pairs_closer_than(c, data, math.inf)
+                               if c.pairs[p].second == ball))
+    assert held > 10
+    assert least > 0.9 * options.safety_distance  # -0.11 m without (the cost test above)
+    # The row of the closest pair is its distance's derivative (central differences).
+    wbik.forward_kinematics(model, data, q)
+    assert constraint.update(model, data, 0.01) > 0
+    k = constraint.closest_row
+    pair = constraint.pair(k)
+
+    def pair_distance(x):
+        d = wbik.Data(model)
+        wbik.forward_kinematics(model, d, x)
+        return [r.distance for p, r in wc.pairs_closer_than(c, d, math.inf) if p == pair][0]
+
+    numeric = central_difference(lambda x: [pair_distance(x)], q)[0]
+    np.testing.assert_allclose(constraint.gradient(k), numeric, atol=1e-6)
+    with pytest.raises(IndexError):
+        constraint.gradient(constraint.rows)
+    with pytest.raises(ValueError):
+        bad = wbik.CollisionConstraintOptions()
+        bad.influence_distance = 0.0
+        wbik.CollisionConstraint(model, c, bad)
+    solver.set_collision_constraint(None)
+    assert solver.step(data, q, 0.01).distances.pairs == 0
+
+
 def test_the_collision_example_of_the_docs_runs(tmp_path, capsys):
     text = (SOURCE_DIR / "docs" / "python.md").read_text()
     section = text[text.index("## Collision avoidance"):]
