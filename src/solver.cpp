@@ -603,27 +603,36 @@ void Solver::buildTaskBlocks() {
   }
 }
 
+SaturatedSolveProblem Solver::saturatedProblem(int rows, const Eigen::MatrixXd& jacobian,
+                                               const ColumnSet& columns,
+                                               const double* regularization, const double* velocity,
+                                               const std::vector<int>& row_ends) const {
+  SaturatedSolveProblem problem;
+  problem.rows = rows;
+  problem.jacobian = jacobian.data();
+  problem.stride = jacobian.outerStride();
+  problem.columns = columns.packed.data();
+  problem.num_columns = static_cast<int>(columns.packed.size());
+  problem.weights = columns.weight.data();
+  problem.regularization = regularization;
+  problem.task_velocity = velocity;
+  problem.null_space_velocity = null_space_velocity_.data();
+  problem.lower = bounds_.lower().data();
+  problem.upper = bounds_.upper().data();
+  problem.task_row_ends = row_ends.data();
+  problem.num_tasks = static_cast<int>(row_ends.size());
+  problem.rank_loss_damping = options_.max_damping;
+  return problem;
+}
+
 void Solver::saturate(int m, double dt, const double* q, SolverStatus& status) {
   commandTaskVelocity(m, dt);  // again: task_velocity_ now holds A^-1 of it
   const double alpha = options_.null_space_step;
   for (int c : step_columns_.packed)
     null_space_velocity_[c] = -alpha * active_weight_[c] * gradient_[c];
-  SaturatedSolveProblem problem;
-  problem.rows = m;
-  problem.jacobian = jacobian_.data();
-  problem.stride = jacobian_.outerStride();
-  problem.columns = step_columns_.packed.data();
-  problem.num_columns = static_cast<int>(step_columns_.packed.size());
-  problem.weights = step_columns_.weight.data();
-  problem.regularization = regularization_.data();
-  problem.task_velocity = task_velocity_.data();
-  problem.null_space_velocity = null_space_velocity_.data();
-  problem.lower = bounds_.lower().data();
-  problem.upper = bounds_.upper().data();
   buildTaskBlocks();
-  problem.task_row_ends = task_row_ends_.data();
-  problem.num_tasks = static_cast<int>(task_row_ends_.size());
-  problem.rank_loss_damping = options_.max_damping;
+  const SaturatedSolveProblem problem = saturatedProblem(
+      m, jacobian_, step_columns_, regularization_.data(), task_velocity_.data(), task_row_ends_);
   const SaturatedSolveResult result = saturated_.solve(problem, qdot_.data());
   reportSaturation(saturated_, result, 0, m, dt, q, status, status.damped);
   SaturationReport& report = status.saturation;
@@ -753,21 +762,9 @@ void Solver::enforceDistances(int m, int pairs, double dt, const double* q, Solv
       constrained_row_ends_.push_back(i);
     for (int end : task_row_ends_)
       constrained_row_ends_.push_back(k + end);
-    SaturatedSolveProblem problem;
-    problem.rows = k + m;
-    problem.jacobian = constrained_jacobian_.data();
-    problem.stride = constrained_jacobian_.outerStride();
-    problem.columns = solve_columns_.packed.data();
-    problem.num_columns = static_cast<int>(solve_columns_.packed.size());
-    problem.weights = solve_columns_.weight.data();
-    problem.regularization = constrained_regularization_.data();
-    problem.task_velocity = constrained_velocity_.data();
-    problem.null_space_velocity = null_space_velocity_.data();
-    problem.lower = bounds_.lower().data();
-    problem.upper = bounds_.upper().data();
-    problem.task_row_ends = constrained_row_ends_.data();
-    problem.num_tasks = static_cast<int>(constrained_row_ends_.size());
-    problem.rank_loss_damping = options_.max_damping;
+    const SaturatedSolveProblem problem = saturatedProblem(
+        k + m, constrained_jacobian_, solve_columns_, constrained_regularization_.data(),
+        constrained_velocity_.data(), constrained_row_ends_);
     result = constrained_.solve(problem, qdot_.data());
     // One row at a time: a row the last solve already keeps is not held at its bound.
     const int next = mostBroken();

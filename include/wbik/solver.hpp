@@ -236,6 +236,13 @@ class Solver {
   // alone), and the report of what is held where.
   void saturate(int m, double dt, const double* q, SolverStatus& status);
 
+  // The saturated solve's problem over `rows` rows of `jacobian` (column-major), the box of
+  // bounds_, the null-space velocity of null_space_velocity_ and blocks ending at `row_ends`.
+  SaturatedSolveProblem saturatedProblem(int rows, const Eigen::MatrixXd& jacobian,
+                                         const ColumnSet& columns, const double* regularization,
+                                         const double* velocity,
+                                         const std::vector<int>& row_ends) const;
+
   // The blocks of rows of the active tasks, in the task set's order, into task_row_ends_.
   void buildTaskBlocks();
 
