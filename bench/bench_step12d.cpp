@@ -1,7 +1,8 @@
 // BM_Step12D: the two-hand stack on asimo21, a PositionTask and an OrientationTask per hand (12
 // rows), with the joint-limit cost in the null space and default solver options: one
 // Solver::step per iteration (/asimo21), and the same step written by hand on KDL chains and
-// Eigen (/kdl), checked at start-up against wbik's q-dot.
+// Eigen (/kdl), checked at start-up against wbik's q-dot; /asimo21_three_levels is the same stack
+// on three priority levels (Task::setLevel).
 //
 // Each entry of the pool is a configuration and both hands' targets one tracking step away from
 // it: the hands' poses moved by up to kMaxHandSpeed * dt and kMaxHandTurnRate * dt at 500 Hz.
@@ -329,6 +330,12 @@ void checkAgainstHandWritten(WbikStep12D& w, KdlTwoHands& k) {
 void registerStep12DBenchmarks() {
   static WbikStep12D wbik_step;
   benchmark::RegisterBenchmark("BM_Step12D/asimo21", step12DWbik, std::ref(wbik_step));
+  // The same stack and pool on three priority levels: both positions, then the left hand's
+  // orientation, then the right hand's.
+  static WbikStep12D leveled;
+  leveled.left_orientation.setLevel(1);
+  leveled.right_orientation.setLevel(2);
+  benchmark::RegisterBenchmark("BM_Step12D/asimo21_three_levels", step12DWbik, std::ref(leveled));
 #ifdef WBIK_HAVE_KDL
   static KdlTwoHands kdl_step(wbik_step);
   checkAgainstHandWritten(wbik_step, kdl_step);

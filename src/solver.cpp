@@ -136,6 +136,7 @@ Solver::Solver(const Model& model, TaskSet& tasks, const Cost* cost, SolverOptio
   softness_.setZero(m);
   row_inverse_weight_.setOnes(m);
   saved_diagonal_.setZero(m);
+  level_damping_.setZero(m);
   regularization_.setZero(m);
   task_error_.setZero(m);
   task_velocity_.setZero(m);
@@ -205,6 +206,7 @@ void Solver::setCollisionConstraint(CollisionConstraint* constraint) {
   constrained_jacobian_.setZero(constraint ? rows : 0, constraint ? nv : 0);
   constrained_velocity_.setZero(rows);
   constrained_regularization_.setZero(rows);
+  constrained_damping_.setZero(rows);
   constrained_row_ends_.clear();
   constrained_row_ends_.reserve(static_cast<std::size_t>(capacity_ + pairs));
   active_rows_.clear();
@@ -290,9 +292,18 @@ SolverStatus Solver::step(Data& data, Eigen::Ref<Eigen::VectorXd> q, double dt,
     for (int c : held_columns_)
       if (!jacobian_.col(c).head(m).allFinite()) return reject(status, StepCode::NumericalFailure);
   commandTaskVelocity(m, dt);
-  jointVelocity(m, task_velocity_, gradient_, qdot_, step_columns_);
-  for (int c : held_columns_)
-    qdot_[c] = held_velocity_[c];
+  if (tasks_.numLevels() > 1) {
+    // Priority levels: one level after the other, inside the joint limits.
+    if (!gradientFinite()) return reject(status, StepCode::InvalidGradient);
+    bounds_.compute(coordinates, previous_qdot_.data(), dt);
+    solveLevels(m, dt, coordinates, status);
+    if (!detail::allFiniteAfterStep(coordinates, qdot_.data(), dt, nv))
+      return reject(status, StepCode::NonFiniteVelocity);
+  } else {
+    jointVelocity(m, task_velocity_, gradient_, qdot_, step_columns_);
+    for (int c : held_columns_)
+      qdot_[c] = held_velocity_[c];
+  }
 
   // One pass covers q-dot and the cost gradient too: a non-finite entry of either reaches
   // q + dt q-dot (held-out entries of the gradient are not used). Checked before the limits,
@@ -301,8 +312,9 @@ SolverStatus Solver::step(Data& data, Eigen::Ref<Eigen::VectorXd> q, double dt,
     return reject(status,
                   gradientFinite() ? StepCode::NonFiniteVelocity : StepCode::InvalidGradient);
   // The joint limits: a check of the box when none is reached (then q-dot is eq. 2's as it
-  // stands), the saturated solve otherwise.
-  if (!bounds_.computeAndCheck(coordinates, previous_qdot_.data(), dt, qdot_.data())) {
+  // stands), the saturated solve otherwise. The levels' solve kept the box already.
+  if (tasks_.numLevels() <= 1 &&
+      !bounds_.computeAndCheck(coordinates, previous_qdot_.data(), dt, qdot_.data())) {
     saturate(m, dt, coordinates, status);
     if (!detail::allFiniteAfterStep(coordinates, qdot_.data(), dt, nv))
       return reject(status, StepCode::NonFiniteVelocity);
@@ -505,7 +517,7 @@ bool Solver::factorize(int m, const Eigen::Ref<const Eigen::VectorXd>& gradient,
   for (int r = 0; r < m; ++r)
     if (!std::isfinite(A[r * m + r])) return false;
   if (with_softness) {
-    tasks_.rowSoftness(softness_.head(m));
+    tasks_.rowSoftness(softness_);  // all rows: m may be the first level's alone
     double largest = 1.0;
     for (int r = 0; r < m; ++r)
       largest = std::max(largest, A[r * m + r]);
@@ -564,7 +576,7 @@ bool Solver::factorize(int m, const Eigen::Ref<const Eigen::VectorXd>& gradient,
   double extra = damping;
   bool weighted = false;
   if (!factorized || extra > 0.0) {
-    weighted = with_softness && tasks_.rowInverseWeights(row_inverse_weight_.head(m));
+    weighted = with_softness && tasks_.rowInverseWeights(row_inverse_weight_);
     factorized = dampedCholesky(m, extra, weighted);
   }
   for (int k = 0; k < 200 && !factorized; ++k) {
@@ -591,15 +603,95 @@ void Solver::commandTaskVelocity(int m, double dt) {
 }
 
 void Solver::buildTaskBlocks() {
-  // Each task its own block, in the task set's order (the prioritised form).
   task_row_ends_.clear();
   task_of_row_block_.clear();
+  if (tasks_.numLevels() > 1) {
+    // One block per priority level (the task set stacks the rows level by level).
+    for (int k = 0; k < tasks_.numLevels(); ++k)
+      if (task_row_ends_.size() < task_row_ends_.capacity())
+        task_row_ends_.push_back(tasks_.levelRowEnd(k));
+    return;
+  }
+  // Each task its own block, in the task set's order (the prioritised form).
   for (int t = 0; t < tasks_.numTasks(); ++t) {
     const Task& task = tasks_.task(t);
     if (!task.active() || task.dim() == 0 || task_row_ends_.size() == task_row_ends_.capacity())
       continue;
     task_row_ends_.push_back(tasks_.rowOffset(t) + task.dim());
     task_of_row_block_.push_back(t);
+  }
+}
+
+int Solver::blockOfTask(int t) const {
+  if (tasks_.numLevels() > 1) {
+    const int row = tasks_.rowOffset(t);
+    for (int b = 0; b < static_cast<int>(task_row_ends_.size()); ++b)
+      if (row < task_row_ends_[static_cast<std::size_t>(b)]) return b;
+    return -1;
+  }
+  for (int b = 0; b < static_cast<int>(task_of_row_block_.size()); ++b)
+    if (task_of_row_block_[static_cast<std::size_t>(b)] == t) return b;
+  return -1;
+}
+
+void Solver::solveLevels(int m, double dt, const double* q, SolverStatus& status) {
+  const int nv = model_.nv();
+  const double alpha = options_.null_space_step;
+  for (int c = 0; c < nv; ++c)
+    null_space_velocity_[c] =
+        held_out_[static_cast<std::size_t>(c)] ? 0.0 : -alpha * active_weight_[c] * gradient_[c];
+  // Level 0 is damped as a stack of its own is (factorize() on its rows): near its own
+  // singularities only, whatever the levels below ask. The other levels' rows are damped by
+  // lambda^2 / w while their level is solved, in the null space of the levels above; once
+  // solved they keep their velocity with a trace of regularisation (1e-8 of that), so that a row
+  // dependent on a higher level's does not make the next level's system singular.
+  const int first = tasks_.levelRowEnd(0);
+  SolverStatus level_status;
+  if (!factorize(first, gradient_, level_status, step_columns_)) {
+    level_status.damping = options_.max_damping;
+    regularization_.head(first).array() += options_.max_damping;
+  }
+  status.min_singular_value = level_status.min_singular_value;
+  status.damping = level_status.damping;
+  status.damped = level_status.damped;
+  const double lambda2 = constrainedTaskDamping();
+  const bool weighted = tasks_.rowInverseWeights(row_inverse_weight_);
+  tasks_.rowSoftness(softness_);
+  for (int r = first; r < m; ++r) {
+    double diagonal = 0.0;
+    for (std::size_t k = 0; k < step_columns_.packed.size(); ++k) {
+      const double v = jacobian_(r, step_columns_.packed[k]);
+      diagonal += step_columns_.weight[static_cast<Eigen::Index>(k)] * v * v;
+    }
+    level_damping_[r] = weighted ? lambda2 * row_inverse_weight_[r] : lambda2;
+    // The trace kept once the level is solved is a fixed fraction of its damping, so that the
+    // weights within the level stay exact.
+    regularization_[r] = softness_[r] * diagonal + 1e-8 * level_damping_[r];
+  }
+  level_damping_.head(first).setZero();
+  buildTaskBlocks();
+  SaturatedSolveProblem problem = saturatedProblem(
+      m, jacobian_, step_columns_, regularization_.data(), task_velocity_.data(), task_row_ends_);
+  problem.row_damping = level_damping_.data();
+  const SaturatedSolveResult result = saturated_.solve(problem, qdot_.data());
+  // Columns no task writes move by the null-space term alone, in their box.
+  for (int c : step_columns_.gradient_only)
+    qdot_[c] = null_space_velocity_[c];
+  for (int c : held_columns_)
+    qdot_[c] = held_velocity_[c];
+  status.saturation.clear();
+  reportSaturation(saturated_, result, 0, m, dt, q, status, status.damped ? 0 : 1);
+  SaturationReport& report = status.saturation;
+  for (int c : step_columns_.gradient_only) {
+    const double lo = bounds_.lower()[c], hi = bounds_.upper()[c];
+    const BoundSide side = qdot_[c] > hi ? BoundSide::Upper : BoundSide::Lower;
+    if (qdot_[c] > hi || qdot_[c] < lo) {
+      qdot_[c] = side == BoundSide::Upper ? hi : lo;
+      const LimitKind kind = bounds_.kindOf(c, side, q, dt);
+      report.add(c, kind, side);
+      (kind == LimitKind::Position ? status.position_clamped : status.velocity_clamped) = true;
+      report.full_null_space = false;
+    }
   }
 }
 
@@ -634,7 +726,7 @@ void Solver::saturate(int m, double dt, const double* q, SolverStatus& status) {
   const SaturatedSolveProblem problem = saturatedProblem(
       m, jacobian_, step_columns_, regularization_.data(), task_velocity_.data(), task_row_ends_);
   const SaturatedSolveResult result = saturated_.solve(problem, qdot_.data());
-  reportSaturation(saturated_, result, 0, m, dt, q, status, status.damped);
+  reportSaturation(saturated_, result, 0, m, dt, q, status, status.damped ? 0 : kNoSoftBlock);
   SaturationReport& report = status.saturation;
   for (int c : step_columns_.gradient_only) {
     const double lo = bounds_.lower()[c], hi = bounds_.upper()[c];
@@ -651,21 +743,25 @@ void Solver::saturate(int m, double dt, const double* q, SolverStatus& status) {
 
 void Solver::reportSaturation(const SaturatedSolve& solve, const SaturatedSolveResult& result,
                               int first_block, int m, double dt, const double* q,
-                              SolverStatus& status, bool soft) {
+                              SolverStatus& status, int soft_from) {
   SaturationReport& report = status.saturation;
   report.rank_lost = result.rank_lost;
   double task_scale = 1.0;
-  for (int b = static_cast<int>(task_row_ends_.size()); b-- > 0;) {
-    const int task = task_of_row_block_[static_cast<std::size_t>(b)];
+  for (int t = tasks_.numTasks(); t-- > 0;) {
+    const Task& task = tasks_.task(t);
+    if (!task.active() || task.dim() == 0) continue;
+    const int b = blockOfTask(t);
+    if (b < 0) continue;
     double scale = solve.taskScale(first_block + b);
     // Soft rows (damped near a singularity, or against the distance constraints) let the path
     // run to s = 1 with the task far from met: report at most the part of xdot achieved along it.
-    if (soft) scale = std::min(scale, achievedFraction(b, m));
+    if (b >= soft_from) scale = std::min(scale, achievedFraction(tasks_.rowOffset(t), task.dim()));
     task_scale = std::min(task_scale, scale);
-    if (task < SaturationReport::kTaskCapacity)
-      report.task_scales[static_cast<std::size_t>(task)] = scale;
-    if (scale < 1.0) report.first_scaled_task = task;
+    if (t < SaturationReport::kTaskCapacity)
+      report.task_scales[static_cast<std::size_t>(t)] = scale;
+    if (scale < 1.0) report.first_scaled_task = t;
   }
+  (void)m;
   report.task_scale = task_scale;
   report.full_null_space = result.full_null_space;
   for (int c : solve.fixedInOrder()) {
@@ -753,8 +849,16 @@ void Solver::enforceDistances(int m, int pairs, double dt, const double* q, Solv
     // The task rows turn soft against the constraints (damped least squares with lambda^2 in the
     // null space of the active rows): a task pushing a pair together slides along the constraint
     // instead of breaking it, which hard rows of a task dependent on it would do.
+    // With priority levels the damping holds only while a row's level is solved (then a trace of
+    // it), so that a lower level cannot drag a higher one against the constraints either.
+    const bool leveled = tasks_.numLevels() > 1;
+    const double lambda2 = constrainedTaskDamping();
     constrained_regularization_.segment(k, m) =
-        regularization_.head(m).array() + constrainedTaskDamping();
+        regularization_.head(m).array() + (leveled ? 1e-8 : 1.0) * lambda2;
+    constrained_damping_.head(k).setZero();
+    constrained_damping_.segment(k, m).setConstant(leveled ? lambda2 : 0.0);
+    if (leveled && tasks_.rowInverseWeights(row_inverse_weight_))
+      constrained_damping_.segment(k, m).array() *= row_inverse_weight_.head(m).array();
     // Each active row its own block, in the order taken: the first ones stay exact where two
     // rows (two shapes of one body near one obstacle) ask for nearly the same direction.
     constrained_row_ends_.clear();
@@ -762,9 +866,10 @@ void Solver::enforceDistances(int m, int pairs, double dt, const double* q, Solv
       constrained_row_ends_.push_back(i);
     for (int end : task_row_ends_)
       constrained_row_ends_.push_back(k + end);
-    const SaturatedSolveProblem problem = saturatedProblem(
+    SaturatedSolveProblem problem = saturatedProblem(
         k + m, constrained_jacobian_, solve_columns_, constrained_regularization_.data(),
         constrained_velocity_.data(), constrained_row_ends_);
+    if (leveled) problem.row_damping = constrained_damping_.data();
     result = constrained_.solve(problem, qdot_.data());
     // One row at a time: a row the last solve already keeps is not held at its bound.
     const int next = mostBroken();
@@ -780,14 +885,12 @@ void Solver::enforceDistances(int m, int pairs, double dt, const double* q, Solv
     report.met &= !broken(k);
   status.saturation.clear();
   status.velocity_clamped = status.position_clamped = false;
-  reportSaturation(constrained_, result, k, m, dt, q, status, true);
+  reportSaturation(constrained_, result, k, m, dt, q, status, 0);
 }
 
-double Solver::achievedFraction(int b, int m) const {
-  const int end = std::min(task_row_ends_[static_cast<std::size_t>(b)], m);
-  const int begin = b == 0 ? 0 : task_row_ends_[static_cast<std::size_t>(b) - 1];
+double Solver::achievedFraction(int begin, int rows) const {
   double along = 0.0, squared = 0.0;
-  for (int r = begin; r < end; ++r) {
+  for (int r = begin; r < begin + rows; ++r) {
     double achieved = 0.0;
     for (int c : step_columns_.packed)
       achieved += jacobian_(r, c) * qdot_[c];

@@ -36,6 +36,14 @@ Task& Task::setWeight(double weight) {
   return *this;
 }
 
+Task& Task::setLevel(int level) {
+  if (level < 0 || level > kMaxLevel)
+    throw std::invalid_argument("task '" + name_ + "': level must be in [0, " +
+                                std::to_string(kMaxLevel) + "], not " + std::to_string(level));
+  level_ = level;
+  return *this;
+}
+
 bool Task::framesRead(std::vector<int>& frames) const {
   (void)frames;
   return false;

@@ -225,6 +225,31 @@ TEST(DocsTasksSnippets, LookAt) {
   EXPECT_EQ(above_glass.dim(), 2);
 }
 
+TEST(DocsTasksSnippets, Levels) {
+  const wbik::Model& model = ::model();
+  // BEGIN SNIPPET levels
+  wbik::TaskSet tasks;
+  auto& pour = tasks.add<wbik::RelativePositionTask>(model, "bottle_tip", "glass_orifice");
+  auto& glass = tasks.add<wbik::Attitude2DTask>(model, "glass_orifice");
+  auto& head = tasks.add<wbik::JointTask>(model, std::vector<std::string>{"head_pan", "head_tilt"});
+  glass.setLevel(1);              // the glass upright where the pouring leaves freedom
+  head.setLevel(2).setGain(0.2);  // the head last, and slowly
+  // END SNIPPET levels
+  wbik::Data data(model);
+  Eigen::VectorXd q = someConfiguration();
+  wbik::forwardKinematics(model, data, q);
+  const Eigen::Vector3d relative =
+      data.frame_pose[std::size_t(model.frameIndex("bottle_tip"))].translation() -
+      data.frame_pose[std::size_t(model.frameIndex("glass_orifice"))].translation();
+  pour.setReference(relative + Eigen::Vector3d(0.001, 0.0, 0.0));
+  head.setReference(Eigen::Vector2d(0.1, 0.2));
+  wbik::Solver solver(model, tasks, nullptr);
+  ASSERT_TRUE(solver.step(data, q, 0.01).ok());
+  EXPECT_EQ(tasks.numLevels(), 3);
+  EXPECT_EQ(tasks.rowOffset(2), 5);  // after the 3 + 2 rows of levels 0 and 1
+  EXPECT_EQ(head.gain(), 0.2);
+}
+
 // ---- the document and this file must show the same code ----
 
 TEST(DocsTasksSnippets, DocumentShowsExactlyTheCompiledCode) {
@@ -232,7 +257,7 @@ TEST(DocsTasksSnippets, DocumentShowsExactlyTheCompiledCode) {
                                                 "/tests/test_docs_tasks_snippets.cpp");
   const auto document =
       wbik_test::documentSnippets(std::string(WBIK_SOURCE_DIR) + "/docs/tasks.md");
-  ASSERT_EQ(source.size(), 8u);
+  ASSERT_EQ(source.size(), 9u);
   for (const auto& [name, code] : source) {
     const auto it = document.find(name);
     ASSERT_NE(it, document.end()) << "docs/tasks.md lacks snippet '" << name << "'";

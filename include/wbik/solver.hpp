@@ -246,11 +246,13 @@ class Solver {
   // The blocks of rows of the active tasks, in the task set's order, into task_row_ends_.
   void buildTaskBlocks();
 
-  // The saturation report of a saturated solve whose blocks [first_block, ...) are the tasks;
-  // `soft`: the task rows were damped, so that reaching s = 1 does not mean the task was met.
+  // The saturation report of a saturated solve whose blocks [first_block, ...) are the tasks'.
+  // Blocks from `soft_from` on (counted from first_block) had soft rows (damped), so that
+  // reaching s = 1 does not mean the task was met: their scale is at most what was achieved.
+  static constexpr int kNoSoftBlock = 1 << 30;
   void reportSaturation(const SaturatedSolve& solve, const SaturatedSolveResult& result,
                         int first_block, int m, double dt, const double* q, SolverStatus& status,
-                        bool soft);
+                        int soft_from);
 
   // lambda^2 on the task rows of a solve with active distance constraints: max_damping, and
   // 1e-8 where that is 0 (the constraints' own rows get 1e-12).
@@ -265,8 +267,15 @@ class Solver {
   // distance constraints.
   KinematicSubset currentSubset();
 
-  // x_b^T J_b qdot / |x_b|^2 over the rows of task block b, clamped to [0, 1].
-  double achievedFraction(int b, int m) const;
+  // x^T J qdot / |x|^2 over rows [begin, begin + rows), clamped to [0, 1].
+  double achievedFraction(int begin, int rows) const;
+
+  // The block of the saturated solve that holds task t's rows (buildTaskBlocks()), -1 for none.
+  int blockOfTask(int t) const;
+
+  // Priority levels (Task::setLevel): the saturated solve with one block per level, level 0
+  // damped as a stack of its own, the others damped against the levels above (docs/tasks.md).
+  void solveLevels(int m, double dt, const double* q, SolverStatus& status);
 
   // A + lambda2 I = L D L^T into factor_ and inverse_diagonal_; false when not positive definite.
   bool cholesky(int m, double lambda2);
@@ -310,6 +319,7 @@ class Solver {
   Eigen::VectorXd row_inverse_weight_, saved_diagonal_;  // Task::setWeight, per row
   Eigen::VectorXd softness_, regularization_, task_error_, task_velocity_, task_gradient_, work_m_,
       power_vector_;
+  Eigen::VectorXd level_damping_;       // per row: lambda^2 / w of a lower level's rows
   Eigen::VectorXd saved_power_vector_;  // power_vector_ before the step, for reject()
   int saved_power_rows_ = 0;            // entries of it to restore; 0: nothing changed
   Eigen::VectorXd weighted_task_gradient_;
@@ -318,7 +328,7 @@ class Solver {
   CollisionConstraint* constraint_ = nullptr;
   SaturatedSolve constrained_;
   Eigen::MatrixXd constrained_jacobian_;
-  Eigen::VectorXd constrained_velocity_, constrained_regularization_;
+  Eigen::VectorXd constrained_velocity_, constrained_regularization_, constrained_damping_;
   std::vector<int> constrained_row_ends_, active_rows_;
   std::vector<bool> row_active_;
 };

@@ -54,6 +54,16 @@ class Task {
   Task& setWeight(double weight);
   double weight() const { return weight_; }
 
+  /// Largest priority level setLevel() accepts.
+  static constexpr int kMaxLevel = 15;
+  /// The task's priority level: 0, the default, is the highest. The solver meets level k in the
+  /// null space of levels 0 .. k-1 (docs/tasks.md#priority-levels): a lower level never disturbs
+  /// a higher one. Tasks of one level are solved together, as every task is when all are at
+  /// level 0. In [0, kMaxLevel], else std::invalid_argument naming the task (the old level
+  /// stays). Returns the task.
+  Task& setLevel(int level);
+  int level() const { return level_; }
+
   /// After forwardKinematics: caches the task's current value and writes its Jacobian
   /// (dim x nv), in the task's velocity coordinates, into `jacobian`. No allocation.
   virtual void update(const Model& model, const Data& data,
@@ -113,6 +123,7 @@ class Task {
   bool active_ = true;
   double gain_ = 0.0;
   double weight_ = 1.0;
+  int level_ = 0;
   std::uint64_t model_id_ = 0;
 };
 

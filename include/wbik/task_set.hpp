@@ -2,6 +2,7 @@
 // Several tasks stacked into one task vector and one Jacobian (the pouring task: 3 + 1 + 2 rows),
 // each optionally with a displacement interval. Tasks write straight into the stacked storage.
 
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -62,6 +63,12 @@ class TaskSet {
   int maxDim() const { return max_dim_; }
   /// Rows of the active tasks, as stacked by the last update().
   int activeDim() const { return active_dim_; }
+  /// After update(): the priority levels with active rows (Task::setLevel), and one past the last
+  /// row of each (ascending; update() stacks the rows level by level, in the order the tasks were
+  /// added within a level). One level, ending at activeDim(), when every task is at level 0.
+  static constexpr int kMaxLevels = Task::kMaxLevel + 1;
+  int numLevels() const { return num_levels_; }
+  int levelRowEnd(int k) const { return level_row_ends_[static_cast<std::size_t>(k)]; }
   /// First row of task i in the stacked vector (valid for active tasks after update()). Throws
   /// std::out_of_range for i outside [0, numTasks()).
   int rowOffset(int i) const;
@@ -113,6 +120,9 @@ class TaskSet {
   void rollback();
 
  private:
+  int num_levels_ = 0;
+  std::array<int, kMaxLevels> level_row_ends_{};
+
   struct Entry {
     std::unique_ptr<Task> task;
     std::unique_ptr<Interval> interval;

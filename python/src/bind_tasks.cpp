@@ -178,6 +178,10 @@ void bindTasks(py::module_& m) {
            "the weight of this task's rows where the solver damps conflicting tasks: the "
            "damping is divided by it; in [1e-6, 1e6] (else ValueError)")
       .def_property_readonly("weight", &Task::weight, "the task's weight, 1 by default")
+      .def("set_level", &Task::setLevel, py::arg("level"), py::return_value_policy::reference,
+           "the task's priority level, 0 (the default) the highest: level k is met in the null "
+           "space of levels 0 .. k-1; in [0, 15] (else ValueError)")
+      .def_property_readonly("level", &Task::level)
       .def(
           "update",
           [](Task& task, const Model& model, const Data& data) {

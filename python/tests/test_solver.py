@@ -111,6 +111,34 @@ def test_conflicting_weighted_tasks_settle_at_the_weighted_mean(arm):
     np.testing.assert_allclose(data.frame_pose[slider][:3, 3], (3.0 * a + b) / 4.0, atol=1e-9)
 
 
+def test_a_lower_level_never_disturbs_a_higher_one(arm):
+    """Level 0 holds the slider where it is; level 1 pulls it away: it stays (to the second order
+    of the step), while on one level the pull drags it halfway."""
+    def run(level):
+        q = np.array([0.3, 0.5, -0.8, 0.02])
+        data = wbik.Data(arm)
+        slider = arm.frame_index("slider")
+        wbik.forward_kinematics(arm, data, q)
+        hold = data.frame_pose[slider][:3, 3].copy()
+        tasks = wbik.TaskSet()
+        tasks.add_position_task(arm, "slider").set_reference(hold)
+        pull = tasks.add_position_task(arm, "slider")
+        assert pull.level == 0 and pull.set_level(level) is pull
+        pull.set_reference(hold + [0.02, 0.0, 0.0])
+        options = wbik.SolverOptions()
+        options.gain = 0.05
+        solver = wbik.Solver(arm, tasks, None, options)
+        for _ in range(500):
+            assert solver.step(data, q, 0.01)
+        wbik.forward_kinematics(arm, data, q)
+        return np.linalg.norm(data.frame_pose[slider][:3, 3] - hold)
+
+    assert run(1) < 1e-9
+    assert run(0) == pytest.approx(0.01, abs=1e-4)
+    with pytest.raises(ValueError, match="level must be in"):
+        wbik.TaskSet().add_position_task(arm, "slider").set_level(16)
+
+
 def test_q_must_be_a_writable_contiguous_float64_array(arm):
     tasks, task, cost, solver = reaching_set_up(arm, [0.1, 0.1, 0.5])
     data = wbik.Data(arm)

@@ -134,6 +134,9 @@ bool SaturatedSolve::factorFree(const SaturatedSolveProblem& p, int m) {
     A[r * m + r] += p.regularization[r];
   for (int r = damped_from_; r < m; ++r)
     A[r * m + r] += damping_;
+  if (p.row_damping)
+    for (int r = damped_from_; r < m; ++r)
+      A[r * m + r] += p.row_damping[r];
   return detail::factorLdlt(m, A, 0.0, factor_.data(), inverse_diagonal_.data(), work_.data());
 }
 

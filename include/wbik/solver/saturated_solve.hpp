@@ -60,6 +60,11 @@ struct SaturatedSolveProblem {
   int num_tasks = 0;
   /// lambda^2 on a task's rows once saturation has left it short of a direction; 0 stops there.
   double rank_loss_damping = 0.0;
+  /// Per row, or null: added to the diagonal while the row's task is solved (from the start of
+  /// its path; the rows of the earlier tasks keep only `regularization`), so that a task whose
+  /// rows depend on earlier ones gets their damped least squares in the earlier ones' null space
+  /// instead of a singular system (priority levels, distance constraints).
+  const double* row_damping = nullptr;
 };
 
 struct SaturatedSolveResult {
