@@ -1,7 +1,7 @@
 // libFuzzer harness of the solver API: the input drives a random model, random tasks, intervals,
-// options, held-out coordinates, weights and distance constraints (spheres and capsules on random
-// frames, a moving obstacle), then a random sequence of steps, solves, setter and
-// kinematics calls with random values, hostile ones included (NaN, infinities, 1e-310, DBL_MAX,
+// priority levels, options, held-out coordinates, weights and distance constraints (spheres and
+// capsules on random frames, a moving obstacle), then a random sequence of steps, solves, setter
+// and kinematics calls with random values, hostile ones included (NaN, infinities, 1e-310, DBL_MAX,
 // wrong sizes, foreign objects). Set-up calls may throw the library's documented exceptions;
 // step() and solve() must not throw, and every step must keep the transaction invariant: Ok with
 // a finite q inside its limits (from a start outside them, no further out), or a failure code
@@ -349,9 +349,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
             setReference(in, tasks.task(in.ConsumeIntegralInRange(0, tasks.numTasks() - 1)));
           break;
         case 5:
-          if (tasks.numTasks() > 0)
-            tasks.task(in.ConsumeIntegralInRange(0, tasks.numTasks() - 1))
-                .setActive(in.ConsumeBool());
+          if (tasks.numTasks() > 0) {
+            wbik::Task& task = tasks.task(in.ConsumeIntegralInRange(0, tasks.numTasks() - 1));
+            if (in.ConsumeBool())
+              task.setActive(in.ConsumeBool());
+            else
+              task.setLevel(in.ConsumeIntegralInRange(-1, 4));  // priority levels, -1 refused
+          }
           break;
         case 6: {
           std::vector<std::string> names;
