@@ -119,6 +119,9 @@ TEST(CollisionH1, HandsTrackAndTheDistanceConstraintsKeepEveryPairApart) {
   EXPECT_EQ(held.penetrating_steps, 0);
   EXPECT_GT(held.closest, 0.0);
   EXPECT_LT(held.tracking_error, 0.1);
+  // The figures docs/collision.md gives: closest 0.0039 m, mean final hand error 0.064 m.
+  EXPECT_NEAR(held.closest, 0.0039, 0.0005);
+  EXPECT_NEAR(held.tracking_error, 0.064, 0.005);
 }
 
 }  // namespace
