@@ -194,7 +194,7 @@ void Solver::setCollisionConstraint(CollisionConstraint* constraint) {
   CollisionConstraint* const previous = constraint_;
   constraint_ = constraint;
   try {
-    kinematics_ = currentSubset();
+    kinematics_ = readSubset(model_, tasks_, cost_, constraint_);
   } catch (...) {
     constraint_ = previous;
     throw;
@@ -212,13 +212,6 @@ void Solver::setCollisionConstraint(CollisionConstraint* constraint) {
   active_rows_.clear();
   active_rows_.reserve(static_cast<std::size_t>(pairs));
   row_active_.assign(static_cast<std::size_t>(pairs), false);
-}
-
-KinematicSubset Solver::currentSubset() {
-  std::vector<int> frames;
-  const bool known = tasks_.framesRead(frames) && (!cost_ || cost_->framesRead(frames));
-  if (constraint_) constraint_->framesRead(frames);
-  return known ? KinematicSubset(model_, frames) : KinematicSubset(model_);
 }
 
 SolverStatus Solver::step(Data& data, Eigen::Ref<Eigen::VectorXd> q, double dt) {
@@ -276,10 +269,14 @@ SolverStatus Solver::step(Data& data, Eigen::Ref<Eigen::VectorXd> q, double dt,
     gradient_.setZero();
   }
 
-  if (!factorize(m, gradient_, status, step_columns_))
+  // With priority levels the solve factorises level by level (solveLevels()); the whole stack's
+  // factorisation is then needed for eq. 9 alone.
+  const bool levels = tasks_.numLevels() > 1;
+  const bool intervals = cost_ && tasks_.hasIntervals();
+  if ((!levels || intervals) && !factorize(m, gradient_, status, step_columns_))
     return reject(status, StepCode::NumericalFailure);
 
-  if (cost_ && tasks_.hasIntervals()) {
+  if (intervals) {
     // Eq. 9: dH/dx = grad(H)^T J#, i.e. (J#)^T grad(H) = (J W^-1 J^T)^-1 J W^-1 grad(H).
     task_gradient_.head(m) = weighted_task_gradient_.head(m);
     solveInPlace(m, task_gradient_.data());
@@ -292,13 +289,11 @@ SolverStatus Solver::step(Data& data, Eigen::Ref<Eigen::VectorXd> q, double dt,
     for (int c : held_columns_)
       if (!jacobian_.col(c).head(m).allFinite()) return reject(status, StepCode::NumericalFailure);
   commandTaskVelocity(m, dt);
-  if (tasks_.numLevels() > 1) {
+  if (levels) {
     // Priority levels: one level after the other, inside the joint limits.
     if (!gradientFinite()) return reject(status, StepCode::InvalidGradient);
     bounds_.compute(coordinates, previous_qdot_.data(), dt);
-    solveLevels(m, dt, coordinates, status);
-    if (!detail::allFiniteAfterStep(coordinates, qdot_.data(), dt, nv))
-      return reject(status, StepCode::NonFiniteVelocity);
+    if (!solveLevels(m, dt, coordinates, status)) return reject(status, StepCode::NumericalFailure);
   } else {
     jointVelocity(m, task_velocity_, gradient_, qdot_, step_columns_);
     for (int c : held_columns_)
@@ -313,8 +308,7 @@ SolverStatus Solver::step(Data& data, Eigen::Ref<Eigen::VectorXd> q, double dt,
                   gradientFinite() ? StepCode::NonFiniteVelocity : StepCode::InvalidGradient);
   // The joint limits: a check of the box when none is reached (then q-dot is eq. 2's as it
   // stands), the saturated solve otherwise. The levels' solve kept the box already.
-  if (tasks_.numLevels() <= 1 &&
-      !bounds_.computeAndCheck(coordinates, previous_qdot_.data(), dt, qdot_.data())) {
+  if (!levels && !bounds_.computeAndCheck(coordinates, previous_qdot_.data(), dt, qdot_.data())) {
     saturate(m, dt, coordinates, status);
     if (!detail::allFiniteAfterStep(coordinates, qdot_.data(), dt, nv))
       return reject(status, StepCode::NonFiniteVelocity);
@@ -422,12 +416,14 @@ std::vector<bool> Solver::writtenColumns(const Model& model, const TaskSet& task
   return written;
 }
 
-KinematicSubset Solver::readSubset(const Model& model, TaskSet& tasks, const Cost* cost) {
+KinematicSubset Solver::readSubset(const Model& model, TaskSet& tasks, const Cost* cost,
+                                   const CollisionConstraint* constraint) {
   if (cost != nullptr && cost->modelId() != 0 && cost->modelId() != model.id())
     throw ModelError("Solver: the cost was built for another model than the solver's");
   tasks.checkModel(model);
   std::vector<int> frames;
   const bool known = tasks.framesRead(frames) && (!cost || cost->framesRead(frames));
+  if (constraint) constraint->framesRead(frames);
   return known ? KinematicSubset(model, frames) : KinematicSubset(model);
 }
 
@@ -634,7 +630,7 @@ int Solver::blockOfTask(int t) const {
   return -1;
 }
 
-void Solver::solveLevels(int m, double dt, const double* q, SolverStatus& status) {
+bool Solver::solveLevels(int m, double dt, const double* q, SolverStatus& status) {
   const int nv = model_.nv();
   const double alpha = options_.null_space_step;
   for (int c = 0; c < nv; ++c)
@@ -646,23 +642,17 @@ void Solver::solveLevels(int m, double dt, const double* q, SolverStatus& status
   // solved they keep their velocity with a trace of regularisation (1e-8 of that), so that a row
   // dependent on a higher level's does not make the next level's system singular.
   const int first = tasks_.levelRowEnd(0);
-  SolverStatus level_status;
-  if (!factorize(first, gradient_, level_status, step_columns_)) {
-    level_status.damping = options_.max_damping;
-    regularization_.head(first).array() += options_.max_damping;
-  }
-  status.min_singular_value = level_status.min_singular_value;
-  status.damping = level_status.damping;
-  status.damped = level_status.damped;
+  // factorize() also fills softness_ for every row, and fails for a non-finite Jacobian.
+  if (!factorize(first, gradient_, status, step_columns_)) return false;
   const double lambda2 = constrainedTaskDamping();
   const bool weighted = tasks_.rowInverseWeights(row_inverse_weight_);
-  tasks_.rowSoftness(softness_);
   for (int r = first; r < m; ++r) {
     double diagonal = 0.0;
     for (std::size_t k = 0; k < step_columns_.packed.size(); ++k) {
       const double v = jacobian_(r, step_columns_.packed[k]);
       diagonal += step_columns_.weight[static_cast<Eigen::Index>(k)] * v * v;
     }
+    if (!std::isfinite(diagonal)) return false;
     level_damping_[r] = weighted ? lambda2 * row_inverse_weight_[r] : lambda2;
     // The trace kept once the level is solved is a fixed fraction of its damping, so that the
     // weights within the level stay exact.
@@ -680,19 +670,9 @@ void Solver::solveLevels(int m, double dt, const double* q, SolverStatus& status
   for (int c : held_columns_)
     qdot_[c] = held_velocity_[c];
   status.saturation.clear();
-  reportSaturation(saturated_, result, 0, m, dt, q, status, status.damped ? 0 : 1);
-  SaturationReport& report = status.saturation;
-  for (int c : step_columns_.gradient_only) {
-    const double lo = bounds_.lower()[c], hi = bounds_.upper()[c];
-    const BoundSide side = qdot_[c] > hi ? BoundSide::Upper : BoundSide::Lower;
-    if (qdot_[c] > hi || qdot_[c] < lo) {
-      qdot_[c] = side == BoundSide::Upper ? hi : lo;
-      const LimitKind kind = bounds_.kindOf(c, side, q, dt);
-      report.add(c, kind, side);
-      (kind == LimitKind::Position ? status.position_clamped : status.velocity_clamped) = true;
-      report.full_null_space = false;
-    }
-  }
+  reportSaturation(saturated_, result, 0, dt, q, status, status.damped ? 0 : 1);
+  clampGradientOnlyColumns(dt, q, status);
+  return true;
 }
 
 SaturatedSolveProblem Solver::saturatedProblem(int rows, const Eigen::MatrixXd& jacobian,
@@ -726,24 +706,27 @@ void Solver::saturate(int m, double dt, const double* q, SolverStatus& status) {
   const SaturatedSolveProblem problem = saturatedProblem(
       m, jacobian_, step_columns_, regularization_.data(), task_velocity_.data(), task_row_ends_);
   const SaturatedSolveResult result = saturated_.solve(problem, qdot_.data());
-  reportSaturation(saturated_, result, 0, m, dt, q, status, status.damped ? 0 : kNoSoftBlock);
+  reportSaturation(saturated_, result, 0, dt, q, status, status.damped ? 0 : kNoSoftBlock);
+  clampGradientOnlyColumns(dt, q, status);
+}
+
+void Solver::clampGradientOnlyColumns(double dt, const double* q, SolverStatus& status) {
   SaturationReport& report = status.saturation;
   for (int c : step_columns_.gradient_only) {
     const double lo = bounds_.lower()[c], hi = bounds_.upper()[c];
+    if (!(qdot_[c] > hi || qdot_[c] < lo)) continue;
     const BoundSide side = qdot_[c] > hi ? BoundSide::Upper : BoundSide::Lower;
-    if (qdot_[c] > hi || qdot_[c] < lo) {
-      qdot_[c] = side == BoundSide::Upper ? hi : lo;
-      const LimitKind kind = bounds_.kindOf(c, side, q, dt);
-      report.add(c, kind, side);
-      (kind == LimitKind::Position ? status.position_clamped : status.velocity_clamped) = true;
-      report.full_null_space = false;
-    }
+    qdot_[c] = side == BoundSide::Upper ? hi : lo;
+    const LimitKind kind = bounds_.kindOf(c, side, q, dt);
+    report.add(c, kind, side);
+    (kind == LimitKind::Position ? status.position_clamped : status.velocity_clamped) = true;
+    report.full_null_space = false;
   }
 }
 
 void Solver::reportSaturation(const SaturatedSolve& solve, const SaturatedSolveResult& result,
-                              int first_block, int m, double dt, const double* q,
-                              SolverStatus& status, int soft_from) {
+                              int first_block, double dt, const double* q, SolverStatus& status,
+                              int soft_from) {
   SaturationReport& report = status.saturation;
   report.rank_lost = result.rank_lost;
   double task_scale = 1.0;
@@ -761,7 +744,6 @@ void Solver::reportSaturation(const SaturatedSolve& solve, const SaturatedSolveR
       report.task_scales[static_cast<std::size_t>(t)] = scale;
     if (scale < 1.0) report.first_scaled_task = t;
   }
-  (void)m;
   report.task_scale = task_scale;
   report.full_null_space = result.full_null_space;
   for (int c : solve.fixedInOrder()) {
@@ -885,7 +867,7 @@ void Solver::enforceDistances(int m, int pairs, double dt, const double* q, Solv
     report.met &= !broken(k);
   status.saturation.clear();
   status.velocity_clamped = status.position_clamped = false;
-  reportSaturation(constrained_, result, k, m, dt, q, status, 0);
+  reportSaturation(constrained_, result, k, dt, q, status, 0);
 }
 
 double Solver::achievedFraction(int begin, int rows) const {

@@ -103,24 +103,13 @@ int TaskSet::update(const Model& model, const Data& data, Eigen::Ref<Eigen::Matr
   int row = 0, lowest = 0;
   for (const Entry& e : entries_)
     lowest = std::max(lowest, e.task->level());
-  if (lowest == 0) {  // one level, the common case: the tasks in the order they were added
-    for (Entry& e : entries_) {
-      e.row = row;
-      if (!e.task->active()) continue;
-      e.task->update(model, data, jacobian.middleRows(row, e.task->dim()));
-      row += e.task->dim();
-    }
-    num_levels_ = row > 0 ? 1 : 0;
-    level_row_ends_[0] = row;
-    active_dim_ = row;
-    return row;
-  }
-  // The rows of level 0 first, then level 1, ...: each level's rows are contiguous.
+  // The rows of level 0 first, then level 1, ...: each level's rows are contiguous. With one
+  // level (lowest == 0) this is one pass in the order the tasks were added.
   num_levels_ = 0;
   for (int level = 0; level <= lowest; ++level) {
     const int first = row;
     for (Entry& e : entries_) {
-      if (e.task->level() != level) continue;
+      if (lowest > 0 && e.task->level() != level) continue;
       e.row = row;
       if (!e.task->active()) continue;
       e.task->update(model, data, jacobian.middleRows(row, e.task->dim()));

@@ -197,7 +197,9 @@ class Solver {
 
   // Runs first among the constructor's checks (it initialises the first member that reads the
   // tasks): a task or cost of another model must be reported before its indices are used.
-  static KinematicSubset readSubset(const Model& model, TaskSet& tasks, const Cost* cost);
+  // With `constraint`, its frames too (setCollisionConstraint()).
+  static KinematicSubset readSubset(const Model& model, TaskSet& tasks, const Cost* cost,
+                                    const CollisionConstraint* constraint = nullptr);
 
   // A floating joint's quaternion must be able to give a rotation (forward kinematics
   // normalises it).
@@ -251,8 +253,12 @@ class Solver {
   // reaching s = 1 does not mean the task was met: their scale is at most what was achieved.
   static constexpr int kNoSoftBlock = 1 << 30;
   void reportSaturation(const SaturatedSolve& solve, const SaturatedSolveResult& result,
-                        int first_block, int m, double dt, const double* q, SolverStatus& status,
+                        int first_block, double dt, const double* q, SolverStatus& status,
                         int soft_from);
+
+  // Columns no task writes (their motion is the null-space term alone) clamped to their box on
+  // their own, and reported.
+  void clampGradientOnlyColumns(double dt, const double* q, SolverStatus& status);
 
   // lambda^2 on the task rows of a solve with active distance constraints: max_damping, and
   // 1e-8 where that is 0 (the constraints' own rows get 1e-12).
@@ -263,10 +269,6 @@ class Solver {
   // row is broken (collision_constraint.hpp, docs/collision.md). Fills status.distances.
   void enforceDistances(int m, int pairs, double dt, const double* q, SolverStatus& status);
 
-  // Which coordinates and frames step() must update: those of the tasks, the cost and the
-  // distance constraints.
-  KinematicSubset currentSubset();
-
   // x^T J qdot / |x|^2 over rows [begin, begin + rows), clamped to [0, 1].
   double achievedFraction(int begin, int rows) const;
 
@@ -275,7 +277,8 @@ class Solver {
 
   // Priority levels (Task::setLevel): the saturated solve with one block per level, level 0
   // damped as a stack of its own, the others damped against the levels above (docs/tasks.md).
-  void solveLevels(int m, double dt, const double* q, SolverStatus& status);
+  // False for a non-finite Jacobian. The status's singular value and damping are level 0's.
+  bool solveLevels(int m, double dt, const double* q, SolverStatus& status);
 
   // A + lambda2 I = L D L^T into factor_ and inverse_diagonal_; false when not positive definite.
   bool cholesky(int m, double lambda2);
