@@ -18,6 +18,7 @@
 #include "wbik/errors.hpp"
 #include "wbik/joint_limit_cost.hpp"
 #include "wbik/kinematics.hpp"
+#include "wbik/random_configuration.hpp"
 #include "wbik/solver.hpp"
 #include "wbik/tasks/position_task.hpp"
 
@@ -70,12 +71,13 @@ TEST(CollisionConstraint, RowsAreTheDistanceDerivativesAndBounds) {
   const CollisionModel& c = constraint.collisionModel();
   wbik::Data data(model), shifted(model);
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(-2.0, 2.5), unit(-1.0, 1.0);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
   int rows = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    Eigen::VectorXd q(model.nv()), direction(model.nv());
-    for (int i = 0; i < q.size(); ++i)
-      q[i] = u(rng), direction[i] = unit(rng);
+    const Eigen::VectorXd q = wbik::randomConfiguration(model, rng);
+    Eigen::VectorXd direction(model.nv());
+    for (int i = 0; i < direction.size(); ++i)
+      direction[i] = unit(rng);
     wbik::forwardKinematics(model, data, q);
     const int n = constraint.update(model, data, 0.01);
     for (int k = 0; k < n; ++k) {
@@ -118,12 +120,9 @@ TEST(CollisionConstraint, KeepsTheClosestPairsWhenMoreAreNear) {
   CollisionConstraint constraint(model, wbik_test::armCollision(model, 6), o);
   wbik::Data data(model);
   std::mt19937 rng(5);
-  std::uniform_real_distribution<double> u(-2.0, 2.5);
   int crowded = 0;
   for (int trial = 0; trial < 100; ++trial) {
-    Eigen::VectorXd q(model.nv());
-    for (int i = 0; i < q.size(); ++i)
-      q[i] = u(rng);
+    const Eigen::VectorXd q = wbik::randomConfiguration(model, rng);
     wbik::forwardKinematics(model, data, q);
     std::vector<double> all;
     wbik::collision::forEachPairCloserThan(

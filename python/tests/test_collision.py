@@ -483,9 +483,9 @@ def chain_model(n=5, length=0.25):
     return model, c, ball
 
 
-def run_chain(with_cost, steps=600):
-    """The tip holds its place while the ball moves onto the middle of the stretched-out chain;
-    returns the least distance between the ball and a link over the run."""
+def chain_scene():
+    """The stretched-out chain with its tip held in place, and the path of a ball from beside the
+    chain onto the middle of it."""
     model, c, ball = chain_model()
     tasks = wbik.TaskSet()
     tip = tasks.add_position_task(model, "tip", axes="xy")
@@ -496,7 +496,13 @@ def run_chain(with_cost, steps=600):
     mid = 0.5 * (data.frame_pose[model.frame_index("l2")][:3, 3] +
                  data.frame_pose[model.frame_index("l3")][:3, 3])
     normal = np.array([-mid[1], mid[0], 0.0]) / np.linalg.norm(mid[:2])
-    start, end = mid + 0.5 * normal, mid - 0.05 * normal
+    return model, c, ball, tasks, tip, q, data, mid + 0.5 * normal, mid - 0.05 * normal
+
+
+def run_chain(with_cost, steps=600):
+    """The tip holds its place while the ball moves onto the middle of the stretched-out chain;
+    returns the least distance between the ball and a link over the run."""
+    model, c, ball, tasks, tip, q, data, start, end = chain_scene()
     collision = wbik.CollisionCost(model, c, 0.1, 1.0)
     cost = wbik.WeightedCostSum(model).add(wbik.JointLimitCost(model), 1.0)
     if with_cost:
@@ -529,17 +535,7 @@ def test_collision_cost_keeps_the_chain_clear_in_a_solve():
 def test_distance_constraints_keep_the_chain_clear_and_report():
     """The ball of run_chain moves onto the chain with the joint-limit cost alone: the hard
     distance constraints keep every link at d_s from it, the step reports what it held."""
-    model, c, ball = chain_model()
-    tasks = wbik.TaskSet()
-    tip = tasks.add_position_task(model, "tip", axes="xy")
-    q = np.array([0.5, -0.25, -0.25, -0.25, -0.25])
-    data = wbik.Data(model)
-    wbik.forward_kinematics(model, data, q)
-    tip.set_reference(data.frame_pose[model.frame_index("tip")][:2, 3])
-    mid = 0.5 * (data.frame_pose[model.frame_index("l2")][:3, 3] +
-                 data.frame_pose[model.frame_index("l3")][:3, 3])
-    normal = np.array([-mid[1], mid[0], 0.0]) / np.linalg.norm(mid[:2])
-    start, end = mid + 0.5 * normal, mid - 0.05 * normal
+    model, c, ball, tasks, tip, q, data, start, end = chain_scene()
     options = wbik.CollisionConstraintOptions()
     options.safety_distance = 0.02
     options.influence_distance = 0.08
